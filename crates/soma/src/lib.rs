@@ -11,6 +11,7 @@ pub mod inertia;
 pub mod io;
 pub mod kinematics;
 pub mod model;
+pub mod motion;
 pub mod notation;
 pub mod pose;
 pub mod rotation;
