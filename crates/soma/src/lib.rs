@@ -17,6 +17,8 @@ pub mod pose;
 pub mod rotation;
 pub mod simulate;
 pub mod spatial;
+#[cfg(test)]
+pub(crate) mod test_util;
 pub mod topology;
 pub mod units;
 pub mod whole_body;

@@ -13,6 +13,7 @@
 //! | `rnea.rs` | inverse dynamics, recursive Newton-Euler, O(N) |
 //! | `crba.rs` | the mass matrix, composite rigid body algorithm |
 //! | `aba.rs` | forward dynamics, articulated body algorithm, O(N) |
+//! | `hybrid.rs` | hybrid dynamics (prescribed and free joints), with implicit damping, O(N) |
 //! | `energy.rs` | kinetic and potential energy, power of each force |
 //! | `passive.rs` | passive joint moments: springs, damping, friction, range-of-motion limits |
 //!
@@ -23,6 +24,7 @@
 mod aba;
 mod crba;
 mod energy;
+mod hybrid;
 mod kane;
 mod passive;
 mod rnea;
@@ -31,6 +33,7 @@ mod workspace;
 pub use aba::forward_dynamics_aba;
 pub use crba::{forward_dynamics_crba, mass_matrix_crba, nonlinear_effects};
 pub use energy::{energy, power, Energy, Power};
+pub use hybrid::{hybrid_dynamics_aba, point_damping, ImplicitDamping};
 pub use kane::{kane, point_partial_velocity, KaneEquations};
 pub use passive::{add_passive_moments, rotation_vector, AngleLimits, JointProperties};
 pub use rnea::inverse_dynamics;
@@ -115,6 +118,9 @@ pub enum DynamicsError {
         /// The body where the factorization failed.
         body: usize,
     },
+    /// Implicit damping terms that cannot be used.
+    #[error("implicit damping: {0}")]
+    Implicit(&'static str),
 }
 
 #[cfg(test)]

@@ -21,8 +21,8 @@ use super::contact::{ground_force, ContactSphere, Ground};
 use super::functions::TimeFunction;
 use super::record::{ContactSample, EnergySample};
 use crate::dynamics::{
-    add_passive_moments, forward_dynamics_aba, mass_matrix_crba, nonlinear_effects, DynamicsError,
-    ExternalLoad, Forces, JointProperties, LoadFrame, Workspace,
+    add_passive_moments, forward_dynamics_aba, hybrid_dynamics_aba, mass_matrix_crba,
+    DynamicsError, ExternalLoad, Forces, JointProperties, LoadFrame, Workspace,
 };
 use crate::kinematics::{momenta, update_positions, update_velocities, Configuration};
 use crate::model::{Model, RootJoint};
@@ -123,9 +123,7 @@ pub struct System<'a> {
     pub(crate) elastic: f64,
     pub(crate) ws: Workspace,
     driven: Vec<bool>,
-    free: Vec<usize>,
-    mff: DMatrix<f64>,
-    rhs: Vec<f64>,
+    prescribed: Vec<bool>,
     any_driven: bool,
 }
 
@@ -153,8 +151,7 @@ impl<'a> System<'a> {
         if model.root() == RootJoint::Pinned {
             driven[0..3].fill(true);
         }
-        let free: Vec<usize> = (0..dof).filter(|&l| !driven[l]).collect();
-        let nf = free.len();
+        let prescribed: Vec<bool> = (0..=n).map(|b| driven[3 * b]).collect();
         let any_driven = driven.iter().any(|d| *d);
         System {
             model,
@@ -179,9 +176,7 @@ impl<'a> System<'a> {
             elastic: 0.0,
             ws: Workspace::new(model),
             driven,
-            free,
-            mff: DMatrix::zeros(nf, nf),
-            rhs: vec![0.0; dof],
+            prescribed,
             any_driven,
         }
     }
@@ -356,85 +351,28 @@ impl<'a> System<'a> {
             self.ydot.copy_from_slice(yd);
             self.driver_moments.fill(0.0);
         } else {
-            // Mixed: M_FF ẏ_F = (τ - C)_F - M_FP ẏ_P, then the drivers' moments
-            // τ_P = (M ẏ)_P + C_P - τ_P(passive).
-            nonlinear_effects(self.model, &self.cfg, &self.y, &forces, &mut self.ws).map_err(at)?;
-            for l in 0..dof {
-                self.rhs[l] = self.tau[l] - self.ws.tau[l];
-            }
-            // Keep C before the CRBA overwrites the workspace.
-            self.driver_moments.copy_from_slice(self.ws.tau.as_slice());
-            mass_matrix_crba(self.model, &self.cfg, &mut self.ws).map_err(at)?;
-            let m = &self.ws.M;
-            let nf = self.free.len();
-            for (a, &fa) in self.free.iter().enumerate() {
-                let mut r = self.rhs[fa];
-                for l in 0..dof {
-                    if self.driven[l] {
-                        r -= m[(fa, l)] * self.ydot[l];
-                    }
-                }
-                self.rhs[fa] = r;
-                for (b, &fb) in self.free.iter().enumerate() {
-                    self.mff[(a, b)] = m[(fa, fb)];
-                }
-            }
-            // Cholesky of M_FF in place (lower triangle), then solve.
-            let scale = (0..nf).map(|i| self.mff[(i, i)]).fold(0.0, f64::max);
-            for j in 0..nf {
-                let mut d = self.mff[(j, j)];
-                for k in 0..j {
-                    d -= self.mff[(j, k)] * self.mff[(j, k)];
-                }
-                if d <= 1e-14 * scale || !d.is_finite() {
-                    return Err(at(DynamicsError::Singular {
-                        body: (self.free[j] / 3).max(1),
-                    }));
-                }
-                let d = d.sqrt();
-                self.mff[(j, j)] = d;
-                for i in j + 1..nf {
-                    let mut s = self.mff[(i, j)];
-                    for k in 0..j {
-                        s -= self.mff[(i, k)] * self.mff[(j, k)];
-                    }
-                    self.mff[(i, j)] = s / d;
-                }
-            }
-            for a in 0..nf {
-                let mut s = self.rhs[self.free[a]];
-                for k in 0..a {
-                    s -= self.mff[(a, k)] * self.ydot[self.free[k]];
-                }
-                self.ydot[self.free[a]] = s / self.mff[(a, a)];
-            }
-            for a in (0..nf).rev() {
-                let mut s = self.ydot[self.free[a]];
-                for k in a + 1..nf {
-                    s -= self.mff[(k, a)] * self.ydot[self.free[k]];
-                }
-                self.ydot[self.free[a]] = s / self.mff[(a, a)];
-            }
-            for l in 0..dof {
-                if self.driven[l] {
-                    let mut my = 0.0;
-                    for c in 0..dof {
-                        my += m[(l, c)] * self.ydot[c];
-                    }
-                    // driver_moments held C; the driver supplies (M ẏ)_P + C_P - τ_P.
-                    self.driver_moments[l] = my + self.driver_moments[l] - self.tau[l];
-                } else {
-                    self.driver_moments[l] = 0.0;
-                }
-            }
-            // Kinematics of the motion for reports (the CRBA left positions only).
-            update_velocities(self.model, &self.y, &mut self.ws.kin);
-            crate::kinematics::update_accelerations(
+            // Mixed forward and inverse dynamics in one O(N) pass (hybrid articulated body
+            // algorithm): the free speeds' accelerations, and the generalized forces the
+            // driven joints take; the drivers supply those minus the passive moments.
+            hybrid_dynamics_aba(
                 self.model,
+                &self.cfg,
                 &self.y,
+                &forces,
+                &self.prescribed,
                 &self.ydot,
-                &mut self.ws.kin,
-            );
+                None,
+                &mut self.ws,
+            )
+            .map_err(at)?;
+            self.ydot.copy_from_slice(self.ws.ydot.as_slice());
+            for l in 0..dof {
+                self.driver_moments[l] = if self.driven[l] {
+                    self.ws.tau[l] - self.tau[l]
+                } else {
+                    0.0
+                };
+            }
         }
         // ẋ.
         dx[0..3].copy_from_slice(&self.y[0..3]);
@@ -470,27 +408,29 @@ impl<'a> System<'a> {
         let at = |source| SimError::Dynamics { t: 0.0, source };
         mass_matrix_crba(self.model, &self.cfg, &mut self.ws).map_err(at)?;
         let m = &self.ws.M;
-        let nf = self.free.len();
+        // Once per run: allocating here is fine.
+        let free: Vec<usize> = (0..dof).filter(|&l| !self.driven[l]).collect();
+        let nf = free.len();
         let yo = 3 + 4 * n;
-        for (a, &fa) in self.free.iter().enumerate() {
+        let mut mff = DMatrix::zeros(nf, nf);
+        let mut rhs = nalgebra::DVector::zeros(nf);
+        for (a, &fa) in free.iter().enumerate() {
             let mut r = 0.0;
             for l in 0..dof {
                 if self.driven[l] {
                     r -= m[(fa, l)] * x[yo + l];
                 }
             }
-            self.rhs[a] = r;
-            for (b, &fb) in self.free.iter().enumerate() {
-                self.mff[(a, b)] = m[(fa, fb)];
+            rhs[a] = r;
+            for (b, &fb) in free.iter().enumerate() {
+                mff[(a, b)] = m[(fa, fb)];
             }
         }
-        let sol = self
-            .mff
-            .clone()
+        let sol = mff
             .cholesky()
             .ok_or(at(DynamicsError::Singular { body: 1 }))?
-            .solve(&nalgebra::DVector::from_column_slice(&self.rhs[..nf]));
-        for (a, &fa) in self.free.iter().enumerate() {
+            .solve(&rhs);
+        for (a, &fa) in free.iter().enumerate() {
             x[yo + fa] = sol[a];
         }
         Ok(())

@@ -1,0 +1,608 @@
+//! Hybrid dynamics by the articulated body algorithm (Featherstone 2008, Section 9.2), in R
+//! about O, O(N): some joints follow prescribed accelerations, the others move freely under
+//! the forces; one pass gives the free accelerations and the generalized forces the prescribed
+//! joints take. Optionally with linearly implicit damping for a velocity step of length h
+//! (the stiff dissipative forces of joints and contacts, taken at the end of the step).
+//!
+//! Prescribed motion: a prescribed joint passes its whole articulated inertia to its lower
+//! body, with the bias of its known acceleration, p_j += p_i + I_i (c_i + S_i ÿ_i); in the
+//! outward pass its force is τ_i = S_iᵀ (I_i a_i + p_i) (Featherstone 2008, Eqs. 9.17-9.19,
+//! with the articulated-body equation f = Iᴬ a + pᴬ, Eq. 7.24).
+//!
+//! Implicit damping: with a the accelerations of a velocity step y⁺ = y + h a, a joint's
+//! damping moment at the end of the step is τ(y⁺) ≈ τ(y) - h C_k a_k (C_k = -∂τ_k/∂ŷ_k), and a
+//! body's damping force f(v⁺) ≈ f(v) - h B_k a_k,true (B_k = -∂f_k/∂v_k, spatial, in R about O).
+//! Moving the terms in a to the left adds h C_k to the joint's D = SᵀIᴬS and h B_k to the body's
+//! inertia: M + h (C + Jᵀ B J) in the equations of motion, in O(N). Since the algorithm
+//! carries gravity as a fictitious acceleration of the base, a_int = a_true - a_g, the body
+//! term also adds h B_k a_g to the bias.
+
+use super::workspace::Matrix6x3;
+use super::workspace::{gravity_acceleration, prepare, tau_at, validate, Workspace};
+use super::{DynamicsError, Forces};
+use crate::kinematics::Configuration;
+use crate::model::{Model, RootJoint};
+use crate::spatial::cross_force;
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
+
+/// Linearly implicit damping terms for a velocity step of length `h`.
+#[derive(Debug, Clone, Copy)]
+pub struct ImplicitDamping<'a> {
+    /// The step, s (≥ 0; 0 is the explicit dynamics).
+    pub h: f64,
+    /// C_k = -∂τ_k/∂ŷ_k for each body k at index k-1: the damping matrix of its joint, in the
+    /// lower body's frame like the joint moment, N m s/rad (for body 1, the pelvis rotation).
+    /// Empty: none.
+    pub joint: &'a [Matrix3<f64>],
+    /// B_k = -∂f_k/∂v_k for each body at index k-1: the damping of the external forces on the
+    /// body with respect to its spatial velocity (ω, v_O), spatial, in R about O. Empty: none.
+    pub body: &'a [Matrix6<f64>],
+}
+
+/// Hybrid dynamics. `prescribed` has N+1 entries: `prescribed[0]` the root's translation
+/// (y1..y3), `prescribed[k]` the joint of body k (its speed triplet; k = 1 is the pelvis
+/// rotation). `ydot_prescribed` (length 3N+3) gives the accelerations of the prescribed
+/// coordinates (the other entries are not read). A pinned root's translation is always
+/// prescribed with zero acceleration.
+///
+/// Results: `ws.ydot` all accelerations ẏ (m/s^2, rad/s^2); `ws.tau` for each prescribed
+/// coordinate the generalized force its joint takes (N or N m, everything included: the
+/// applied and passive τ are part of it), and for each free coordinate the applied τ; the body
+/// accelerations in `ws.kin`. With `implicit`, ẏ is the acceleration of the implicit step.
+/// Allocates nothing.
+#[allow(clippy::too_many_arguments)]
+pub fn hybrid_dynamics_aba(
+    model: &Model,
+    cfg: &Configuration,
+    y: &[f64],
+    forces: &Forces,
+    prescribed: &[bool],
+    ydot_prescribed: &[f64],
+    implicit: Option<&ImplicitDamping>,
+    ws: &mut Workspace,
+) -> Result<(), DynamicsError> {
+    validate(model, cfg, y, forces)?;
+    let n = model.len();
+    let dof = 3 * n + 3;
+    let names = |i: usize| crate::kinematics::coordinate_names(model)[i].clone();
+    crate::kinematics::check_vector("prescribed accelerations", ydot_prescribed, n, names)?;
+    if prescribed.len() != n + 1 {
+        return Err(DynamicsError::Kinematics(
+            crate::kinematics::KinematicsError::WrongLength {
+                what: "prescribed joints",
+                expected: n + 1,
+                found: prescribed.len(),
+                bodies: n,
+            },
+        ));
+    }
+    let (h, cj, bb) = match implicit {
+        Some(d) => {
+            if !d.h.is_finite() || d.h < 0.0 {
+                return Err(DynamicsError::Implicit(
+                    "the step h is not a finite number >= 0",
+                ));
+            }
+            if (!d.joint.is_empty() && d.joint.len() != n)
+                || (!d.body.is_empty() && d.body.len() != n)
+            {
+                return Err(DynamicsError::Implicit(
+                    "the damping matrices are not one per body",
+                ));
+            }
+            if d.joint.iter().any(|m| m.iter().any(|x| !x.is_finite()))
+                || d.body.iter().any(|m| m.iter().any(|x| !x.is_finite()))
+            {
+                return Err(DynamicsError::Implicit(
+                    "a damping matrix has an entry that is not finite",
+                ));
+            }
+            (d.h, d.joint, d.body)
+        }
+        None => (0.0, &[][..], &[][..]),
+    };
+    prepare(model, cfg, y, forces.external, ws);
+    let a_in = gravity_acceleration(&forces.gravity);
+    let a_g = -a_in;
+    for i in 0..n {
+        let hv = ws.I[i] * ws.v[i];
+        ws.pA[i] = cross_force(&ws.v[i], &hv) - ws.f_ext[i];
+        ws.IA[i] = ws.I[i];
+        if let Some(b) = bb.get(i) {
+            ws.IA[i] += b * h;
+            ws.pA[i] += b * a_g * h;
+        }
+    }
+    let yd_p = |i: usize| {
+        Vector3::new(
+            ydot_prescribed[3 * i + 3],
+            ydot_prescribed[3 * i + 4],
+            ydot_prescribed[3 * i + 5],
+        )
+    };
+    // Inward: articulated inertias and bias forces.
+    for i in (1..n).rev() {
+        let b = &model.bodies()[i];
+        if b.lower == 0 {
+            continue;
+        }
+        let j = b.lower - 1;
+        let s = ws.S[i];
+        if prescribed[i + 1] {
+            let ia = ws.IA[i];
+            let pa: Vector6<f64> = ws.pA[i] + ia * (ws.c[i] + s * yd_p(i));
+            ws.IA[j] += ia;
+            ws.pA[j] += pa;
+            continue;
+        }
+        let u_mat = ws.IA[i] * s;
+        let mut d = s.transpose() * u_mat;
+        if let Some(c) = cj.get(i) {
+            d += c * h;
+        }
+        let dinv = d
+            .try_inverse()
+            .filter(|m| m.iter().all(|x| x.is_finite()))
+            .ok_or(DynamicsError::Singular { body: i + 1 })?;
+        let tau = Vector3::new(
+            tau_at(forces.tau, 3 * i + 3),
+            tau_at(forces.tau, 3 * i + 4),
+            tau_at(forces.tau, 3 * i + 5),
+        );
+        let u = tau - s.transpose() * ws.pA[i];
+        let ud = u_mat * dinv;
+        let ia: Matrix6<f64> = ws.IA[i] - ud * u_mat.transpose();
+        let pa: Vector6<f64> = ws.pA[i] + ia * ws.c[i] + ud * u;
+        ws.U[i] = u_mat;
+        ws.Dinv[i] = dinv;
+        ws.u[i] = u;
+        ws.IA[j] += ia;
+        ws.pA[j] += pa;
+    }
+    // The root: D ẏ_root = rhs with D = Sᵀ Iᴬ S (+ h C_1 on the rotation) and
+    // rhs = τ_root - Sᵀ pᴬ - Uᵀ a_in, split into translation (T) and rotation (R) blocks.
+    let s = ws.S_root;
+    let a0 = a_in + ws.c[0];
+    let u_root = ws.IA[0] * s;
+    let mut d = s.transpose() * u_root;
+    let t_fixed = prescribed[0] || model.root() == RootJoint::Pinned;
+    let r_fixed = prescribed[1];
+    if !r_fixed {
+        if let Some(c) = cj.first() {
+            let mut blk = d.fixed_view_mut::<3, 3>(3, 3);
+            blk += c * h;
+        }
+    }
+    let mut tau_root = Vector6::zeros();
+    for l in 0..6 {
+        tau_root[l] = tau_at(forces.tau, l);
+    }
+    let rhs = tau_root - s.transpose() * ws.pA[0] - u_root.transpose() * a0;
+    let mut yd = Vector6::zeros();
+    if t_fixed && model.root() != RootJoint::Pinned {
+        yd.fixed_rows_mut::<3>(0).copy_from(&Vector3::new(
+            ydot_prescribed[0],
+            ydot_prescribed[1],
+            ydot_prescribed[2],
+        ));
+    }
+    if r_fixed {
+        yd.fixed_rows_mut::<3>(3).copy_from(&yd_p(0));
+    }
+    let singular = DynamicsError::Singular { body: 1 };
+    match (t_fixed, r_fixed) {
+        (false, false) => {
+            yd = d.lu().solve(&rhs).ok_or(singular.clone())?;
+        }
+        (true, false) => {
+            let dtr: Matrix3<f64> = d.fixed_view::<3, 3>(3, 0).into_owned();
+            let drr: Matrix3<f64> = d.fixed_view::<3, 3>(3, 3).into_owned();
+            let r: Vector3<f64> = rhs.fixed_rows::<3>(3) - dtr * yd.fixed_rows::<3>(0);
+            let x = drr.lu().solve(&r).ok_or(singular.clone())?;
+            yd.fixed_rows_mut::<3>(3).copy_from(&x);
+        }
+        (false, true) => {
+            let dtt: Matrix3<f64> = d.fixed_view::<3, 3>(0, 0).into_owned();
+            let dtr: Matrix3<f64> = d.fixed_view::<3, 3>(0, 3).into_owned();
+            let r: Vector3<f64> = rhs.fixed_rows::<3>(0) - dtr * yd.fixed_rows::<3>(3);
+            let x = dtt.lu().solve(&r).ok_or(singular.clone())?;
+            yd.fixed_rows_mut::<3>(0).copy_from(&x);
+        }
+        (true, true) => {}
+    }
+    if yd.iter().any(|x| !x.is_finite()) {
+        return Err(singular);
+    }
+    // The generalized forces of the prescribed root blocks: τ = D ẏ - rhs + τ_applied.
+    let total = d * yd - rhs + tau_root;
+    for l in 0..6 {
+        let fixed = if l < 3 { t_fixed } else { r_fixed };
+        ws.tau[l] = if fixed { total[l] } else { tau_root[l] };
+        ws.ydot[l] = yd[l];
+    }
+    ws.a[0] = a0 + s * yd;
+    // Outward: accelerations, and the forces of the prescribed joints.
+    for i in 1..n {
+        let j = model.bodies()[i].lower - 1;
+        let a_i = ws.a[j] + ws.c[i];
+        let o = 3 * i + 3;
+        if prescribed[i + 1] {
+            let ydd = yd_p(i);
+            ws.a[i] = a_i + ws.S[i] * ydd;
+            let f: Vector6<f64> = ws.IA[i] * ws.a[i] + ws.pA[i];
+            let t = ws.S[i].transpose() * f;
+            for m in 0..3 {
+                ws.ydot[o + m] = ydd[m];
+                ws.tau[o + m] = t[m];
+            }
+        } else {
+            let ydd = ws.Dinv[i] * (ws.u[i] - ws.U[i].transpose() * a_i);
+            ws.a[i] = a_i + ws.S[i] * ydd;
+            for m in 0..3 {
+                ws.ydot[o + m] = ydd[m];
+                ws.tau[o + m] = tau_at(forces.tau, o + m);
+            }
+        }
+    }
+    debug_assert_eq!(ws.ydot.len(), dof);
+    crate::kinematics::update_velocities(model, y, &mut ws.kin);
+    crate::kinematics::update_accelerations(model, y, ws.ydot.as_slice(), &mut ws.kin);
+    Ok(())
+}
+
+/// The spatial damping B = Gᵀ C G (in R about O) of a force F(v_P) at a point P (p_OP in R, m)
+/// with C = -∂F/∂v_P (3x3, N s/m), where v_P = G (ω, v_O) = v_O + ω × p_OP.
+pub fn point_damping(p_OP: &Vector3<f64>, c: &Matrix3<f64>) -> Matrix6<f64> {
+    let mut g = Matrix6x3::zeros().transpose();
+    let px = p_OP.cross_matrix();
+    g.fixed_view_mut::<3, 3>(0, 0).copy_from(&(-px));
+    g.fixed_view_mut::<3, 3>(0, 3)
+        .copy_from(&Matrix3::identity());
+    g.transpose() * c * g
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::anthropometry::load_builtin;
+    use crate::dynamics::{
+        forward_dynamics_aba, inverse_dynamics, mass_matrix_crba, nonlinear_effects, ExternalLoad,
+        LoadFrame,
+    };
+    use crate::spatial;
+    use crate::test_util::Lcg;
+
+    fn state(model: &Model, r: &mut Lcg) -> (Configuration, Vec<f64>, Vec<f64>) {
+        let dof = 3 * model.len() + 3;
+        let q = r.vec(dof, 1.0);
+        let y = r.vec(dof, 2.0);
+        let tau = r.vec(dof, 10.0);
+        (Configuration::from_coordinates(model, &q).unwrap(), y, tau)
+    }
+
+    fn loads(r: &mut Lcg) -> Vec<ExternalLoad> {
+        (1..=3)
+            .map(|k| ExternalLoad {
+                body: 5 * k,
+                p_OkP_K: Vector3::new(r.next(), r.next(), r.next()) * 0.1,
+                force: Vector3::new(r.next(), r.next(), r.next()) * 50.0,
+                moment: Vector3::new(r.next(), r.next(), r.next()) * 5.0,
+                frame: LoadFrame::Inertial,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn nothing_prescribed_is_the_aba() {
+        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let mut r = Lcg(7);
+        let mut ws = Workspace::new(&m);
+        let mut ws2 = Workspace::new(&m);
+        for _ in 0..50 {
+            let (cfg, y, tau) = state(&m, &mut r);
+            let ext = loads(&mut r);
+            let f = Forces {
+                tau: &tau,
+                external: &ext,
+                ..Default::default()
+            };
+            let a = forward_dynamics_aba(&m, &cfg, &y, &f, &mut ws2)
+                .unwrap()
+                .to_vec();
+            hybrid_dynamics_aba(&m, &cfg, &y, &f, &[false; 18], &[0.0; 54], None, &mut ws).unwrap();
+            for l in 0..54 {
+                assert!(
+                    (ws.ydot[l] - a[l]).abs() <= 1e-10 * (1.0 + a[l].abs()),
+                    "{l}"
+                );
+                assert_eq!(ws.tau[l], tau[l]);
+            }
+        }
+    }
+
+    #[test]
+    fn everything_prescribed_is_the_rnea() {
+        let m = load_builtin("huston-female-50").unwrap().unwrap();
+        let mut r = Lcg(11);
+        let mut ws = Workspace::new(&m);
+        let mut ws2 = Workspace::new(&m);
+        for _ in 0..50 {
+            let (cfg, y, _) = state(&m, &mut r);
+            let yd: Vec<f64> = (0..54).map(|_| 5.0 * r.next()).collect();
+            let ext = loads(&mut r);
+            let f = Forces {
+                external: &ext,
+                ..Default::default()
+            };
+            let tau = inverse_dynamics(&m, &cfg, &y, &yd, &f, &mut ws2)
+                .unwrap()
+                .to_vec();
+            hybrid_dynamics_aba(&m, &cfg, &y, &f, &[true; 18], &yd, None, &mut ws).unwrap();
+            for l in 0..54 {
+                assert_eq!(ws.ydot[l], yd[l]);
+                assert!(
+                    (ws.tau[l] - tau[l]).abs() <= 1e-9 * (1.0 + tau[l].abs()),
+                    "{l}: {} vs {}",
+                    ws.tau[l],
+                    tau[l]
+                );
+            }
+        }
+    }
+
+    /// Mixed forward and inverse dynamics from the mass matrix: M_FF ẏ_F = (τ - C)_F - M_FP ẏ_P
+    /// and τ_P = (M ẏ)_P + C_P.
+    fn mixed_by_crba(
+        m: &Model,
+        cfg: &Configuration,
+        y: &[f64],
+        f: &Forces,
+        fixed: &[bool],
+        yd_p: &[f64],
+    ) -> (Vec<f64>, Vec<f64>) {
+        let mut ws = Workspace::new(m);
+        let c = nonlinear_effects(m, cfg, y, f, &mut ws).unwrap().to_vec();
+        let mm = mass_matrix_crba(m, cfg, &mut ws).unwrap().clone();
+        let dof = c.len();
+        let is_p = |l: usize| fixed[l / 3] || (l < 3 && m.root() == RootJoint::Pinned);
+        let free: Vec<usize> = (0..dof).filter(|&l| !is_p(l)).collect();
+        let mut yd = vec![0.0; dof];
+        for l in 0..dof {
+            if is_p(l) {
+                yd[l] = if l < 3 && m.root() == RootJoint::Pinned {
+                    0.0
+                } else {
+                    yd_p[l]
+                };
+            }
+        }
+        let nf = free.len();
+        let mut a = nalgebra::DMatrix::zeros(nf, nf);
+        let mut b = nalgebra::DVector::zeros(nf);
+        for (i, &fi) in free.iter().enumerate() {
+            let mut s = f.tau[fi] - c[fi];
+            for l in 0..dof {
+                if is_p(l) {
+                    s -= mm[(fi, l)] * yd[l];
+                }
+            }
+            b[i] = s;
+            for (j, &fj) in free.iter().enumerate() {
+                a[(i, j)] = mm[(fi, fj)];
+            }
+        }
+        let x = a.lu().solve(&b).unwrap();
+        for (i, &fi) in free.iter().enumerate() {
+            yd[fi] = x[i];
+        }
+        let mut tau = f.tau.to_vec();
+        for l in 0..dof {
+            if is_p(l) {
+                tau[l] = (0..dof).map(|k| mm[(l, k)] * yd[k]).sum::<f64>() + c[l];
+            }
+        }
+        (yd, tau)
+    }
+
+    #[test]
+    fn mixed_prescriptions_agree_with_the_mass_matrix() {
+        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let mut r = Lcg(3);
+        let mut ws = Workspace::new(&m);
+        for trial in 0..200 {
+            let (cfg, y, tau) = state(&m, &mut r);
+            let yd_p: Vec<f64> = (0..54).map(|_| 5.0 * r.next()).collect();
+            let ext = loads(&mut r);
+            let f = Forces {
+                tau: &tau,
+                external: &ext,
+                ..Default::default()
+            };
+            let mut fixed = [false; 18];
+            for (k, x) in fixed.iter_mut().enumerate() {
+                // Every combination of the root's two blocks, and random joints.
+                *x = match k {
+                    0 => trial % 2 == 1,
+                    1 => (trial / 2) % 2 == 1,
+                    _ => r.next() > 0.3,
+                };
+            }
+            let (yd, t) = mixed_by_crba(&m, &cfg, &y, &f, &fixed, &yd_p);
+            hybrid_dynamics_aba(&m, &cfg, &y, &f, &fixed, &yd_p, None, &mut ws).unwrap();
+            for l in 0..54 {
+                assert!(
+                    (ws.ydot[l] - yd[l]).abs() <= 1e-9 * (1.0 + yd[l].abs()),
+                    "trial {trial} ydot[{l}] {} vs {}",
+                    ws.ydot[l],
+                    yd[l]
+                );
+                assert!(
+                    (ws.tau[l] - t[l]).abs() <= 1e-9 * (1.0 + t[l].abs()),
+                    "trial {trial} tau[{l}] {} vs {}",
+                    ws.tau[l],
+                    t[l]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn pinned_root_prescribes_zero_translation() {
+        let text = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../examples/models/double-pendulum.toml"
+        ))
+        .unwrap();
+        let m =
+            crate::model::file::parse_model(&text, crate::model::file::Syntax::Toml, None).unwrap();
+        let mut r = Lcg(5);
+        let mut ws = Workspace::new(&m);
+        let dof = 3 * m.len() + 3;
+        for _ in 0..20 {
+            let q: Vec<f64> = (0..dof).map(|_| r.next()).collect();
+            let mut y: Vec<f64> = (0..dof).map(|_| r.next()).collect();
+            y[..3].fill(0.0);
+            let cfg = Configuration::from_coordinates(&m, &q).unwrap();
+            let zeros = vec![0.0; dof];
+            let f = Forces {
+                tau: &zeros,
+                ..Default::default()
+            };
+            let mut fixed = vec![false; m.len() + 1];
+            fixed[2] = r.next() > 0.0;
+            let yd_p: Vec<f64> = (0..dof).map(|_| r.next()).collect();
+            let (yd, t) = mixed_by_crba(&m, &cfg, &y, &f, &fixed, &yd_p);
+            hybrid_dynamics_aba(&m, &cfg, &y, &f, &fixed, &yd_p, None, &mut ws).unwrap();
+            for l in 0..dof {
+                assert!((ws.ydot[l] - yd[l]).abs() <= 1e-9 * (1.0 + yd[l].abs()));
+                let tt = if l < 3 || fixed[l / 3] { t[l] } else { 0.0 };
+                assert!((ws.tau[l] - tt).abs() <= 1e-9 * (1.0 + tt.abs()), "{l}");
+            }
+        }
+    }
+
+    #[test]
+    fn implicit_damping_solves_the_end_of_step_equations() {
+        // The implicit step's a is the fixed point of the explicit dynamics with the damping
+        // forces taken at y + h a: τ - h C a on the joints, f - h B a_true on the bodies.
+        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let mut r = Lcg(19);
+        let mut ws = Workspace::new(&m);
+        let mut ws2 = Workspace::new(&m);
+        let h = 2e-3;
+        for trial in 0..30 {
+            let (cfg, y, tau) = state(&m, &mut r);
+            let joint: Vec<Matrix3<f64>> = (0..17)
+                .map(|_| {
+                    let a = Matrix3::from_fn(|_, _| r.next());
+                    a * a.transpose() * 3.0 + Matrix3::identity()
+                })
+                .collect();
+            let f = Forces {
+                tau: &tau,
+                ..Default::default()
+            };
+            // Contact-like damping at a point near the origin of some bodies (their positions
+            // in this state first).
+            hybrid_dynamics_aba(&m, &cfg, &y, &f, &[false; 18], &[0.0; 54], None, &mut ws).unwrap();
+            let mut body = vec![Matrix6::zeros(); 17];
+            for k in [13, 16, 5] {
+                let p = ws.kin.p_OOk_0[k] + Vector3::new(r.next(), r.next(), r.next()) * 0.1;
+                let c = Matrix3::from_diagonal(&Vector3::new(3000.0, 3000.0, 500.0));
+                body[k] = point_damping(&p, &c);
+            }
+            let imp = ImplicitDamping {
+                h,
+                joint: &joint,
+                body: &body,
+            };
+            let mut fixed = [false; 18];
+            fixed[4] = trial % 2 == 0;
+            let yd_p = vec![1.0; 54];
+            hybrid_dynamics_aba(&m, &cfg, &y, &f, &fixed, &yd_p, Some(&imp), &mut ws).unwrap();
+            let a = ws.ydot.clone_owned();
+            let a_g = -gravity_acceleration(&f.gravity);
+            // τ - h C a (free joints), and the body damping as loads at O.
+            let mut tau2 = tau.clone();
+            for k in 0..17 {
+                if fixed[k + 1] {
+                    continue;
+                }
+                let ak = Vector3::new(a[3 * k + 3], a[3 * k + 4], a[3 * k + 5]);
+                let d = joint[k] * ak * h;
+                for c in 0..3 {
+                    tau2[3 * k + 3 + c] -= d[c];
+                }
+            }
+            let ext: Vec<ExternalLoad> = (0..17)
+                .map(|k| {
+                    let fk = -(body[k] * (ws.a[k] + a_g)) * h;
+                    let s = ws.kin.S_0K[k];
+                    ExternalLoad {
+                        body: k + 1,
+                        p_OkP_K: s.transpose() * (-ws.kin.p_OOk_0[k]),
+                        force: spatial::lin(&fk),
+                        moment: spatial::ang(&fk),
+                        frame: LoadFrame::Inertial,
+                    }
+                })
+                .collect();
+            let f2 = Forces {
+                tau: &tau2,
+                external: &ext,
+                ..Default::default()
+            };
+            hybrid_dynamics_aba(&m, &cfg, &y, &f2, &fixed, &yd_p, None, &mut ws2).unwrap();
+            // The explicit check is conditioned like the mass matrix (light hands and feet):
+            // compare against the largest acceleration.
+            let scale = a.amax();
+            for l in 0..54 {
+                assert!(
+                    (ws2.ydot[l] - a[l]).abs() <= 1e-11 * scale,
+                    "trial {trial} [{l}] {} vs {} (largest {scale})",
+                    ws2.ydot[l],
+                    a[l]
+                );
+            }
+            // And the damping slows the motion: h = 0 gives the explicit accelerations.
+            let zero = ImplicitDamping { h: 0.0, ..imp };
+            hybrid_dynamics_aba(&m, &cfg, &y, &f, &fixed, &yd_p, Some(&zero), &mut ws2).unwrap();
+            let mut ws3 = Workspace::new(&m);
+            hybrid_dynamics_aba(&m, &cfg, &y, &f, &fixed, &yd_p, None, &mut ws3).unwrap();
+            assert_eq!(ws2.ydot, ws3.ydot);
+        }
+    }
+
+    #[test]
+    fn bad_input_is_an_error() {
+        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let mut ws = Workspace::new(&m);
+        let cfg = Configuration::reference(&m);
+        let y = vec![0.0; 54];
+        let f = Forces::default();
+        assert!(hybrid_dynamics_aba(&m, &cfg, &y, &f, &[false; 17], &y, None, &mut ws).is_err());
+        assert!(
+            hybrid_dynamics_aba(&m, &cfg, &y, &f, &[false; 18], &y[..50], None, &mut ws).is_err()
+        );
+        let mut nan = y.clone();
+        nan[7] = f64::NAN;
+        assert!(hybrid_dynamics_aba(&m, &cfg, &y, &f, &[true; 18], &nan, None, &mut ws).is_err());
+        let bad = ImplicitDamping {
+            h: -1.0,
+            joint: &[],
+            body: &[],
+        };
+        assert!(
+            hybrid_dynamics_aba(&m, &cfg, &y, &f, &[false; 18], &y, Some(&bad), &mut ws).is_err()
+        );
+        let short = [Matrix3::identity(); 3];
+        let bad = ImplicitDamping {
+            h: 1e-3,
+            joint: &short,
+            body: &[],
+        };
+        assert!(
+            hybrid_dynamics_aba(&m, &cfg, &y, &f, &[false; 18], &y, Some(&bad), &mut ws).is_err()
+        );
+    }
+}

@@ -1,0 +1,21 @@
+//! Helpers shared by the unit tests.
+
+/// A seeded linear congruential generator (Knuth's MMIX constants): reproducible random
+/// numbers for the tests, uniform in [-1, 1).
+pub(crate) struct Lcg(pub u64);
+
+impl Lcg {
+    /// The next number, uniform in [-1, 1).
+    pub(crate) fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+
+    /// n numbers, uniform in [-scale, scale).
+    pub(crate) fn vec(&mut self, n: usize, scale: f64) -> Vec<f64> {
+        (0..n).map(|_| scale * self.next()).collect()
+    }
+}
