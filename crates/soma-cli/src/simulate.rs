@@ -48,6 +48,9 @@ pub fn simulate(
     }
     let integrator = match sc.settings.method {
         Method::Rk4 { step } => format!("rk4, fixed step {step} s"),
+        Method::SemiImplicitEuler { step } => format!(
+            "semi-implicit-euler (semi-implicit Euler, implicit damping), fixed step {step} s"
+        ),
         Method::Dopri5(t) => format!(
             "dopri5 (Dormand-Prince 5(4), adaptive), rtol {:e}, atol {:e}, max step {} s",
             t.rtol, t.atol, t.max_step

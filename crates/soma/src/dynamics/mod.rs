@@ -35,7 +35,10 @@ pub use crba::{forward_dynamics_crba, mass_matrix_crba, nonlinear_effects};
 pub use energy::{energy, power, Energy, Power};
 pub use hybrid::{hybrid_dynamics_aba, point_damping, ImplicitDamping};
 pub use kane::{kane, point_partial_velocity, KaneEquations};
-pub use passive::{add_passive_moments, rotation_vector, AngleLimits, JointProperties};
+pub use passive::{
+    add_passive_moments, add_passive_moments_and_damping, rotation_vector, AngleLimits,
+    JointProperties,
+};
 pub use rnea::inverse_dynamics;
 pub use workspace::Workspace;
 

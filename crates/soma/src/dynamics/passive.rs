@@ -81,6 +81,37 @@ pub fn add_passive_moments(
     props: &[Option<JointProperties>],
     tau: &mut [f64],
 ) -> f64 {
+    passive(model, cfg, y, props, tau, None)
+}
+
+/// [`add_passive_moments`], and also each joint's damping matrix C_k = -∂τ_k/∂ŷ_k (3x3, in the
+/// lower body's frame, N m s/rad) into `damping[k-1]` (zero for joints without properties):
+/// the viscous damping c I; the friction's μ (ψ (I - t tᵀ) + φ' t tᵀ) with t = ω̂/|ω̂|,
+/// φ(s) = tanh(s/ω_s), ψ = φ/s (μ/ω_s I at rest); and for each active range-of-motion limit
+/// on angle i, c_lim w_i (W⁻¹)_i (the row i of W⁻¹, from θ̇ = W⁻¹ ω̂). The springs' stiffness
+/// is not included (it is a derivative in q, not ŷ). For linearly implicit integration.
+pub fn add_passive_moments_and_damping(
+    model: &Model,
+    cfg: &Configuration,
+    y: &[f64],
+    props: &[Option<JointProperties>],
+    tau: &mut [f64],
+    damping: &mut [Matrix3<f64>],
+) -> f64 {
+    for d in damping.iter_mut() {
+        *d = Matrix3::zeros();
+    }
+    passive(model, cfg, y, props, tau, Some(damping))
+}
+
+fn passive(
+    model: &Model,
+    cfg: &Configuration,
+    y: &[f64],
+    props: &[Option<JointProperties>],
+    tau: &mut [f64],
+    mut damping: Option<&mut [Matrix3<f64>]>,
+) -> f64 {
     let mut potential = 0.0;
     for (i, p) in props.iter().enumerate().take(model.len()) {
         let Some(p) = p else { continue };
@@ -94,10 +125,21 @@ pub fn add_passive_moments(
             potential += 0.5 * p.stiffness * a2 + 0.25 * p.stiffness_cubic * a2 * a2;
         }
         m -= w * p.damping;
+        let mut c = Matrix3::identity() * p.damping;
         if p.friction != 0.0 {
             let speed = w.norm();
+            let ws = p.friction_speed.max(1e-12);
+            let th = (speed / ws).tanh();
             if speed > 0.0 {
-                m -= w / speed * (p.friction * (speed / p.friction_speed.max(1e-12)).tanh());
+                m -= w / speed * (p.friction * th);
+            }
+            if speed > 1e-9 * ws {
+                let t = w / speed;
+                let tt = t * t.transpose();
+                c += ((Matrix3::identity() - tt) * (th / speed) + tt * ((1.0 - th * th) / ws))
+                    * p.friction;
+            } else {
+                c += Matrix3::identity() * (p.friction / ws);
             }
         }
         if let Some(l) = &p.limits {
@@ -105,11 +147,12 @@ pub fn add_passive_moments(
                 angles_from_matrix_lenient(Sequence::XYZ, Convention::BodyFixed, &s_jk)
             {
                 let wm = bryant_rate_matrix(theta[0], theta[1]);
-                let rates = if theta[1].cos().abs() > 1e-6 {
-                    wm.try_inverse().map(|wi| wi * w).unwrap_or_default()
+                let winv = if theta[1].cos().abs() > 1e-6 {
+                    wm.try_inverse().unwrap_or_default()
                 } else {
-                    Vector3::zeros()
+                    Matrix3::zeros()
                 };
+                let rates = winv * w;
                 for a in 0..3 {
                     let q = if theta[a] > l.upper[a] {
                         (-l.stiffness * (theta[a] - l.upper[a]) - l.damping * rates[a]).min(0.0)
@@ -120,12 +163,17 @@ pub fn add_passive_moments(
                     };
                     if q != 0.0 {
                         m += wm.column(a) * q;
+                        // Unclamped: the damping acts; -∂(w_a q)/∂ŷ = c_lim w_a (W⁻¹)_a.
+                        c += wm.column(a) * winv.row(a) * l.damping;
                     }
                 }
             }
         }
-        for c in 0..3 {
-            tau[3 * i + 3 + c] += m[c];
+        for k in 0..3 {
+            tau[3 * i + 3 + k] += m[k];
+        }
+        if let Some(d) = damping.as_deref_mut() {
+            d[i] = c;
         }
     }
     potential
@@ -174,6 +222,69 @@ mod tests {
             "{dv} vs {}",
             -power
         );
+    }
+
+    #[test]
+    fn damping_matrices_are_the_speed_derivatives() {
+        // C_k = -∂τ_k/∂ŷ_k by central differences, with damping, friction and limits active
+        // (angles 0.3 rad past limits of ±0.1, at rest and moving).
+        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let props: Vec<Option<JointProperties>> = (0..17)
+            .map(|k| {
+                Some(JointProperties {
+                    stiffness: 10.0,
+                    damping: 0.5 + 0.1 * k as f64,
+                    friction: if k % 2 == 0 { 0.4 } else { 0.0 },
+                    friction_speed: 0.2,
+                    limits: (k % 3 != 1).then_some(AngleLimits {
+                        lower: [-0.1; 3],
+                        upper: [0.1; 3],
+                        stiffness: 300.0,
+                        damping: 7.0,
+                    }),
+                    ..Default::default()
+                })
+            })
+            .collect();
+        let mut r = crate::test_util::Lcg(23);
+        for trial in 0..20 {
+            let q: Vec<f64> = (0..54)
+                .map(|i| {
+                    let v = r.next();
+                    if i < 3 {
+                        v
+                    } else {
+                        0.4 * v.signum() * (0.5 + 0.5 * v.abs())
+                    }
+                })
+                .collect();
+            let speed = if trial % 4 == 0 { 0.0 } else { 0.5 };
+            let y = r.vec(54, speed);
+            let cfg = Configuration::from_coordinates(&m, &q).unwrap();
+            let mut tau = vec![0.0; 54];
+            let mut c = vec![Matrix3::zeros(); 17];
+            add_passive_moments_and_damping(&m, &cfg, &y, &props, &mut tau, &mut c);
+            let eps = 1e-6;
+            for k in 0..17 {
+                for col in 0..3 {
+                    let (mut yp, mut ym) = (y.clone(), y.clone());
+                    yp[3 * k + 3 + col] += eps;
+                    ym[3 * k + 3 + col] -= eps;
+                    let (mut tp, mut tm) = (vec![0.0; 54], vec![0.0; 54]);
+                    add_passive_moments(&m, &cfg, &yp, &props, &mut tp);
+                    add_passive_moments(&m, &cfg, &ym, &props, &mut tm);
+                    for row in 0..3 {
+                        let fd = -(tp[3 * k + 3 + row] - tm[3 * k + 3 + row]) / (2.0 * eps);
+                        assert!(
+                            (fd - c[k][(row, col)]).abs() < 1e-5 * (1.0 + fd.abs()),
+                            "trial {trial} body {} C[{row}][{col}] {} vs {fd}",
+                            k + 1,
+                            c[k][(row, col)]
+                        );
+                    }
+                }
+            }
+        }
     }
 
     #[test]

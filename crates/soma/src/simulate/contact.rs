@@ -7,7 +7,7 @@
 //!   (Hunt & Crossley 1975; c in s/m);
 //! - friction F_t = -μ F_n tanh(|v_t| / v_s) v_t / |v_t|, v_t the horizontal velocity of P.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 /// A contact sphere fixed in a body.
 #[derive(Debug, Clone, PartialEq)]
@@ -66,6 +66,40 @@ pub fn ground_force(g: &Ground, p: &Vector3<f64>, v: &Vector3<f64>) -> (Vector3<
         Vector3::zeros()
     };
     (Vector3::new(ft.x, ft.y, fn_), depth)
+}
+
+/// The damping C = -∂F/∂v_P (3x3, N s/m, in R) of the contact force at P, for linearly implicit
+/// integration: the normal damping ∂F_n/∂δ̇ = 3/2 c k δ^n on zz (when F_n > 0), and the
+/// friction's μ F_n (ψ (I - t tᵀ) + φ' t tᵀ) on the horizontal block, with t = v_t/|v_t|,
+/// φ(s) = tanh(s/v_s), ψ = φ/s (μ F_n / v_s I at rest). The coupling of friction to the normal
+/// speed is left out, so that C is symmetric and positive semi-definite. Zero without contact.
+pub fn ground_damping(g: &Ground, p: &Vector3<f64>, v: &Vector3<f64>) -> Matrix3<f64> {
+    let depth = -p.z;
+    let mut c = Matrix3::zeros();
+    if depth <= 0.0 {
+        return c;
+    }
+    let spring = g.stiffness * depth.powf(g.exponent);
+    let fn_ = spring * (1.0 + 1.5 * g.damping * (-v.z));
+    if fn_ <= 0.0 {
+        return c;
+    }
+    c[(2, 2)] = 1.5 * g.damping * spring;
+    let vs = g.slip_speed;
+    let s = (v.x * v.x + v.y * v.y).sqrt();
+    let mu_n = g.friction * fn_;
+    if s > 1e-9 * vs {
+        let th = (s / vs).tanh();
+        let t = nalgebra::Vector2::new(v.x, v.y) / s;
+        let tt = t * t.transpose();
+        let blk =
+            ((nalgebra::Matrix2::identity() - tt) * (th / s) + tt * ((1.0 - th * th) / vs)) * mu_n;
+        c.fixed_view_mut::<2, 2>(0, 0).copy_from(&blk);
+    } else {
+        c[(0, 0)] = mu_n / vs;
+        c[(1, 1)] = mu_n / vs;
+    }
+    c
 }
 
 /// The default contact set of a 17-segment model with Huston's numbering and the built-in
@@ -173,5 +207,41 @@ mod tests {
             &Vector3::new(0.0, 0.0, 10.0),
         );
         assert_eq!(f3.z, 0.0);
+    }
+
+    #[test]
+    fn damping_is_the_speed_derivative_of_the_force() {
+        // C = -∂F/∂v by central differences (without the friction-normal coupling, which C
+        // leaves out: checked on the columns of v_x, v_y, and on F_z for v_z).
+        let g = Ground::default();
+        let p = Vector3::new(0.1, 0.2, -0.004);
+        for v in [
+            Vector3::new(0.03, -0.02, -0.1),
+            Vector3::new(0.0, 0.0, 0.05),
+            Vector3::new(1.0, 0.5, 0.0),
+        ] {
+            let c = ground_damping(&g, &p, &v);
+            let eps = 1e-7;
+            for col in 0..3 {
+                let (mut vp, mut vm) = (v, v);
+                vp[col] += eps;
+                vm[col] -= eps;
+                let fd = -(ground_force(&g, &p, &vp).0 - ground_force(&g, &p, &vm).0) / (2.0 * eps);
+                let rows: &[usize] = if col == 2 { &[2] } else { &[0, 1, 2] };
+                for &row in rows {
+                    assert!(
+                        (fd[row] - c[(row, col)]).abs() < 1e-5 * (1.0 + fd[row].abs()),
+                        "v {v:?} C[{row}][{col}] {} vs {}",
+                        c[(row, col)],
+                        fd[row]
+                    );
+                }
+            }
+            assert_eq!(c, c.transpose());
+        }
+        assert_eq!(
+            ground_damping(&g, &Vector3::new(0.0, 0.0, 0.01), &Vector3::zeros()),
+            Matrix3::zeros()
+        );
     }
 }

@@ -7,6 +7,7 @@ pub mod output;
 pub mod record;
 pub mod run;
 pub mod scenario;
+pub mod semi_implicit;
 pub mod system;
 
 pub use record::{ContactSample, EnergySample, Memory, Recorder, Sample};

@@ -3,6 +3,7 @@
 
 use super::integrate::{dense, dopri5_attempt, fsal, rk4_step, Stages, Tolerances};
 use super::record::{Recorder, Sample};
+use super::semi_implicit::semi_implicit_euler_step;
 use super::system::{state_len, Setup, SimError, System};
 use crate::kinematics::Configuration;
 use crate::model::Model;
@@ -19,6 +20,12 @@ pub enum Method {
     },
     /// Adaptive Dormand-Prince 5(4), dense output at the output times.
     Dopri5(Tolerances),
+    /// Semi-implicit Euler with linearly implicit damping ([`super::semi_implicit`]), a fixed
+    /// step, s.
+    SemiImplicitEuler {
+        /// The step, s.
+        step: f64,
+    },
 }
 
 /// Time span, output rate and method of a run.
@@ -149,7 +156,8 @@ pub fn run<R: Recorder>(
     let mut t = 0.0;
     let mut next_out = 1usize;
     match settings.method {
-        Method::Rk4 { step } => {
+        Method::Rk4 { step } | Method::SemiImplicitEuler { step } => {
+            let implicit = matches!(settings.method, Method::SemiImplicitEuler { .. });
             let total = (settings.duration / step).round().max(1.0) as usize;
             let h = settings.duration / total as f64;
             let per_out = ((dt_out / h).round() as usize).max(1);
@@ -157,11 +165,17 @@ pub fn run<R: Recorder>(
                 if stop.load(Ordering::Relaxed) {
                     return Ok(Outcome::Interrupted { at: last });
                 }
-                let mut f = |tt: f64, xx: &[f64], d: &mut [f64]| {
+                let stepped = if implicit {
                     evaluations += 1;
-                    sys.rhs(tt, xx, d)
+                    semi_implicit_euler_step(&mut sys, t, &mut x, h, &mut dx)
+                } else {
+                    let mut f = |tt: f64, xx: &[f64], d: &mut [f64]| {
+                        evaluations += 1;
+                        sys.rhs(tt, xx, d)
+                    };
+                    rk4_step(&mut f, t, &mut x, h, &mut stages)
                 };
-                if let Err(e) = rk4_step(&mut f, t, &mut x, h, &mut stages) {
+                if let Err(e) = stepped {
                     return Ok(Outcome::Failed { at: last, error: e });
                 }
                 steps += 1;

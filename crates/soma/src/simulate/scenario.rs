@@ -394,10 +394,15 @@ pub fn parse_scenario(
         "rk4" => Method::Rk4 {
             step: positive(ri.step, 1e-3, "step").map_err(|m| fail("integrator.step", m))?,
         },
+        "semi-implicit-euler" | "implicit" => Method::SemiImplicitEuler {
+            step: positive(ri.step, 1e-3, "step").map_err(|m| fail("integrator.step", m))?,
+        },
         other => {
             return Err(fail(
                 "integrator.method",
-                format!("unknown integrator '{other}' (expected dopri5 or rk4)"),
+                format!(
+                    "unknown integrator '{other}' (expected dopri5, rk4 or semi-implicit-euler)"
+                ),
             ))
         }
     };

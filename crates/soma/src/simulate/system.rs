@@ -17,17 +17,18 @@
 // Index loops over several arrays at once read closer to the formulas than zipped iterators.
 #![allow(clippy::needless_range_loop)]
 
-use super::contact::{ground_force, ContactSphere, Ground};
+use super::contact::{ground_damping, ground_force, ContactSphere, Ground};
 use super::functions::TimeFunction;
 use super::record::{ContactSample, EnergySample};
 use crate::dynamics::{
-    add_passive_moments, forward_dynamics_aba, hybrid_dynamics_aba, mass_matrix_crba,
-    DynamicsError, ExternalLoad, Forces, JointProperties, LoadFrame, Workspace,
+    add_passive_moments, add_passive_moments_and_damping, forward_dynamics_aba,
+    hybrid_dynamics_aba, mass_matrix_crba, point_damping, DynamicsError, ExternalLoad, Forces,
+    ImplicitDamping, JointProperties, LoadFrame, Workspace,
 };
 use crate::kinematics::{momenta, update_positions, update_velocities, Configuration};
 use crate::model::{Model, RootJoint};
 use crate::rotation::{bryant_matrix, bryant_rate_matrix, bryant_rate_matrix_derivative};
-use nalgebra::{DMatrix, Matrix3, Quaternion, UnitQuaternion, Vector3};
+use nalgebra::{DMatrix, Matrix3, Matrix6, Quaternion, UnitQuaternion, Vector3};
 use thiserror::Error;
 
 /// A joint (or the root's translation) that follows prescribed time functions.
@@ -124,6 +125,8 @@ pub struct System<'a> {
     pub(crate) ws: Workspace,
     driven: Vec<bool>,
     prescribed: Vec<bool>,
+    joint_damping: Vec<Matrix3<f64>>,
+    body_damping: Vec<Matrix6<f64>>,
     any_driven: bool,
 }
 
@@ -177,6 +180,8 @@ impl<'a> System<'a> {
             ws: Workspace::new(model),
             driven,
             prescribed,
+            joint_damping: vec![Matrix3::zeros(); n],
+            body_damping: vec![Matrix6::zeros(); n],
             any_driven,
         }
     }
@@ -270,6 +275,31 @@ impl<'a> System<'a> {
     /// Evaluate ẋ = F(t, x) into `dx`; afterwards `self` holds the kinematics, forces, ẏ and
     /// driver moments of (t, x). Allocates nothing.
     pub fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), SimError> {
+        self.eval(t, x, None, dx)
+    }
+
+    /// Like [`System::rhs`], but the ẏ part of `dx` is the acceleration a of a linearly
+    /// implicit velocity step of length h, y⁺ = y + h a: the damping of the joints (viscous,
+    /// friction, limits) and of the ground contacts (normal damping, friction) is taken at the
+    /// end of the step ([`crate::dynamics::hybrid_dynamics_aba`] with [`ImplicitDamping`]).
+    /// The q part of `dx` is the rate at the start. Allocates nothing.
+    pub fn rhs_implicit(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        h: f64,
+        dx: &mut [f64],
+    ) -> Result<(), SimError> {
+        self.eval(t, x, Some(h), dx)
+    }
+
+    fn eval(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        implicit: Option<f64>,
+        dx: &mut [f64],
+    ) -> Result<(), SimError> {
         if x.iter().any(|v| !v.is_finite()) {
             return Err(SimError::Diverged { t });
         }
@@ -304,13 +334,27 @@ impl<'a> System<'a> {
         update_velocities(self.model, &self.y, &mut self.ws.kin);
         // Passive joint moments.
         self.tau.fill(0.0);
-        self.elastic = add_passive_moments(
-            self.model,
-            &self.cfg,
-            &self.y,
-            &self.setup.joints,
-            &mut self.tau,
-        );
+        self.elastic = if implicit.is_some() {
+            add_passive_moments_and_damping(
+                self.model,
+                &self.cfg,
+                &self.y,
+                &self.setup.joints,
+                &mut self.tau,
+                &mut self.joint_damping,
+            )
+        } else {
+            add_passive_moments(
+                self.model,
+                &self.cfg,
+                &self.y,
+                &self.setup.joints,
+                &mut self.tau,
+            )
+        };
+        if implicit.is_some() {
+            self.body_damping.fill(Matrix6::zeros());
+        }
         // External loads: timed loads and contacts.
         self.loads.clear();
         for l in &self.setup.loads {
@@ -325,6 +369,10 @@ impl<'a> System<'a> {
             let p = center - Vector3::new(0.0, 0.0, c.radius);
             let v = kin.v_OOk_0[i] + kin.w_0K_0[i].cross(&(p - kin.p_OOk_0[i]));
             let (f, depth) = ground_force(&self.setup.ground, &p, &v);
+            if implicit.is_some() && depth > 0.0 {
+                let c = ground_damping(&self.setup.ground, &p, &v);
+                self.body_damping[i] += point_damping(&p, &c);
+            }
             sample.point = p;
             sample.force = f;
             sample.depth = depth;
@@ -345,7 +393,32 @@ impl<'a> System<'a> {
             external: &self.loads,
         };
         let at = |source| SimError::Dynamics { t, source };
-        if !self.any_driven {
+        if let Some(h) = implicit {
+            let damping = ImplicitDamping {
+                h,
+                joint: &self.joint_damping,
+                body: &self.body_damping,
+            };
+            hybrid_dynamics_aba(
+                self.model,
+                &self.cfg,
+                &self.y,
+                &forces,
+                &self.prescribed,
+                &self.ydot,
+                Some(&damping),
+                &mut self.ws,
+            )
+            .map_err(at)?;
+            self.ydot.copy_from_slice(self.ws.ydot.as_slice());
+            for l in 0..dof {
+                self.driver_moments[l] = if self.driven[l] {
+                    self.ws.tau[l] - self.tau[l]
+                } else {
+                    0.0
+                };
+            }
+        } else if !self.any_driven {
             let yd = forward_dynamics_aba(self.model, &self.cfg, &self.y, &forces, &mut self.ws)
                 .map_err(at)?;
             self.ydot.copy_from_slice(yd);

@@ -218,6 +218,20 @@ fn energy_is_conserved_without_damping_or_contact() {
 
 #[test]
 fn quiet_standing_carries_the_weight() {
+    quiet_standing(Method::Dopri5(Tolerances {
+        rtol: 1e-6,
+        atol: 1e-8,
+        max_step: 0.005,
+        min_step: 1e-9,
+    }));
+}
+
+#[test]
+fn quiet_standing_carries_the_weight_semi_implicit() {
+    quiet_standing(Method::SemiImplicitEuler { step: 1e-3 });
+}
+
+fn quiet_standing(method: Method) {
     // The female model: the male's printed leg lengths differ by 2 cm (Table 10.5, body 16
     // origin z -1.55 ft vs -1.53 ft; see `soma check`), and standing on two feet with stiff
     // joints he leans and topples sideways.
@@ -260,12 +274,6 @@ fn quiet_standing_carries_the_weight() {
         })
         .fold(f64::INFINITY, f64::min);
     cfg.p_OO1_0.z = -z - 0.008;
-    let method = Method::Dopri5(Tolerances {
-        rtol: 1e-6,
-        atol: 1e-8,
-        max_step: 0.005,
-        min_step: 1e-9,
-    });
     let (mem, out) = simulate(&m, &s, &cfg, &vec![0.0; 54], 3.0, 100.0, method);
     assert!(matches!(out, Outcome::Completed { .. }), "{out:?}");
     let w = m.total_mass() * 9.80665;
@@ -363,4 +371,118 @@ fn somersault_720_with_twist_passes_the_bryant_singularity() {
         .filter(|q| q[4].abs() > 80f64.to_radians())
         .count();
     assert!(near > 0, "β of the pelvis never came near ±90°");
+}
+
+/// Joint spring-dampers on every joint, gravity, no contact: a smooth motion from a bent
+/// posture, for the order of the fixed-step methods.
+fn damped_swing(m: &Model) -> (Setup, Configuration) {
+    let mut s = setup(m);
+    s.joints = (0..17)
+        .map(|k| {
+            (k > 0).then_some(JointProperties {
+                stiffness: 40.0,
+                damping: 0.5,
+                ..Default::default()
+            })
+        })
+        .collect();
+    let q: Vec<f64> = (0..54)
+        .map(|i| {
+            if i < 3 {
+                0.0
+            } else {
+                0.4 * ((i as f64) * 0.9).sin()
+            }
+        })
+        .collect();
+    (s, Configuration::from_coordinates(m, &q).unwrap())
+}
+
+#[test]
+fn semi_implicit_euler_is_first_order() {
+    // Against a tight Dormand-Prince solution: halving the step halves the error.
+    let m = male();
+    let (s, cfg) = damped_swing(&m);
+    let (reference, _) = simulate(&m, &s, &cfg, &vec![0.0; 54], 0.2, 10.0, tight());
+    let end = reference.q.last().unwrap().clone();
+    let error = |h: f64| {
+        let (mem, out) = simulate(
+            &m,
+            &s,
+            &cfg,
+            &vec![0.0; 54],
+            0.2,
+            10.0,
+            Method::SemiImplicitEuler { step: h },
+        );
+        assert!(matches!(out, Outcome::Completed { .. }), "{out:?}");
+        let q = mem.q.last().unwrap();
+        q.iter()
+            .zip(&end)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+    };
+    let (e1, e2, e3) = (error(2e-3), error(1e-3), error(5e-4));
+    for (a, b) in [(e1, e2), (e2, e3)] {
+        let ratio = a / b;
+        assert!(
+            (1.6..2.5).contains(&ratio),
+            "errors {e1:e}, {e2:e}, {e3:e}: ratio {ratio}"
+        );
+    }
+}
+
+#[test]
+fn semi_implicit_euler_damps_and_matches_dopri5_before_impact() {
+    // The built-in fall: passive joints with damping and limits, ground contact. Before the
+    // body reaches the ground (the first 0.4 s, standing and tipping on its feet) the
+    // semi-implicit Euler at 1 ms follows Dormand-Prince; after it, the body lies at rest
+    // with the same mass-centre height, and the run took 1 evaluation per millisecond.
+    let sc = load_scenario("fall").unwrap();
+    let y0 = vec![0.0; 54];
+    let run_with = |method: Method, duration: f64| {
+        simulate(
+            &sc.model,
+            &sc.setup,
+            &sc.initial.configuration,
+            &y0,
+            duration,
+            100.0,
+            method,
+        )
+    };
+    let dp5 = Method::Dopri5(Tolerances {
+        rtol: 1e-6,
+        atol: 1e-8,
+        max_step: 0.005,
+        min_step: 1e-10,
+    });
+    let (a, _) = run_with(dp5, 0.4);
+    let (b, out) = run_with(Method::SemiImplicitEuler { step: 1e-3 }, 3.0);
+    assert_eq!(
+        out,
+        Outcome::Completed {
+            evaluations: 3000,
+            steps: 3000
+        }
+    );
+    for i in 0..a.t.len() {
+        let d = (a.mass_center[i] - b.mass_center[i]).norm();
+        assert!(d < 2e-3, "t = {}: mass centres {d} m apart", a.t[i]);
+    }
+    // At the end: lying on the ground, nearly at rest.
+    let g_end = b.mass_center.last().unwrap();
+    assert!(g_end.z < 0.2, "mass centre at {} m", g_end.z);
+    let ke = b.energy.last().unwrap().kinetic;
+    assert!(ke < 5.0, "still moving: {ke} J");
+    // No energy from the integrator: the total never rises above its start by more than
+    // Dormand-Prince's own excursion in the first settling on the feet (0.20 J of 841 J; the
+    // total has no term for the contacts' elastic energy), here bounded by 0.5 J.
+    let e0 = b.energy[0].total;
+    let rise = b.energy.iter().map(|e| e.total - e0).fold(0.0, f64::max);
+    let rise_dp5 = a.energy.iter().map(|e| e.total - e0).fold(0.0, f64::max);
+    assert!(
+        rise <= 0.5 && rise_dp5 <= 0.5,
+        "rise {rise} J (dopri5 {rise_dp5} J)"
+    );
 }

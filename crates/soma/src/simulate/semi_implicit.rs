@@ -1,0 +1,57 @@
+//! Semi-implicit Euler with linearly implicit damping, a fixed-step integrator for stiff,
+//! dissipative human-motion simulations (the scheme of MuJoCo's implicit integrators: Todorov,
+//! Erez and Tassa 2012, and the MuJoCo documentation, "Numerical integration").
+//!
+//! One step of length h from (q, y):
+//! 1. a from M a = f(q, y) - h (C + Jᵀ B J) a: the equations of motion with the damping
+//!    forces of the joints (C) and of the ground contacts (B) taken at the end of the step,
+//!    linearized ([`System::rhs_implicit`], O(N) by the hybrid articulated body algorithm);
+//! 2. y⁺ = y + h a;
+//! 3. q⁺ from y⁺ (symplectic Euler): O1 moves by h ẏ-free translation speeds, and each body's
+//!    quaternion is turned by the exact exponential, q⁺ = q ⊗ exp(½ h ω_K⁺), with ω_K⁺ the
+//!    relative angular velocity in Bk's frame.
+//!
+//! First order in h. The damping terms, whose time constants on the light segments (hands,
+//! feet, the shanks' axial rotation) are a few tens of microseconds, no longer limit the step:
+//! stability is then bounded by the stiffnesses (h ω < 2 for the fastest spring or contact).
+
+use super::system::{SimError, System};
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+
+/// One step of length `h` from (t, x), in place. `dx` is scratch of the state's length.
+/// Allocates nothing.
+pub fn semi_implicit_euler_step(
+    sys: &mut System,
+    t: f64,
+    x: &mut [f64],
+    h: f64,
+    dx: &mut [f64],
+) -> Result<(), SimError> {
+    sys.rhs_implicit(t, x, h, dx)?;
+    let n = sys.model.len();
+    let yo = 3 + 4 * n;
+    // y⁺ = y + h a.
+    for l in yo..x.len() {
+        x[l] += h * dx[l];
+    }
+    // O1: p⁺ = p + h v⁺.
+    for m in 0..3 {
+        x[m] += h * x[yo + m];
+    }
+    // Orientations: q⁺ = q ⊗ exp(½ h ω_K⁺), ω_K⁺ = S_JKᵀ ω̂⁺ (S_JK at the start of the step).
+    for i in 0..n {
+        let o = 3 + 4 * i;
+        let w_hat = Vector3::new(x[yo + 3 * i + 3], x[yo + 3 * i + 4], x[yo + 3 * i + 5]);
+        let w_k: Vector3<f64> = sys.cfg.S_JK[i].transpose() * w_hat;
+        let q = UnitQuaternion::new_normalize(Quaternion::new(x[o], x[o + 1], x[o + 2], x[o + 3]));
+        let q_new = q * UnitQuaternion::from_scaled_axis(w_k * h);
+        x[o] = q_new.w;
+        x[o + 1] = q_new.i;
+        x[o + 2] = q_new.j;
+        x[o + 3] = q_new.k;
+    }
+    if x.iter().any(|v| !v.is_finite()) {
+        return Err(SimError::Diverged { t: t + h });
+    }
+    Ok(())
+}
