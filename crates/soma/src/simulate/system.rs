@@ -393,32 +393,7 @@ impl<'a> System<'a> {
             external: &self.loads,
         };
         let at = |source| SimError::Dynamics { t, source };
-        if let Some(h) = implicit {
-            let damping = ImplicitDamping {
-                h,
-                joint: &self.joint_damping,
-                body: &self.body_damping,
-            };
-            hybrid_dynamics_aba(
-                self.model,
-                &self.cfg,
-                &self.y,
-                &forces,
-                &self.prescribed,
-                &self.ydot,
-                Some(&damping),
-                &mut self.ws,
-            )
-            .map_err(at)?;
-            self.ydot.copy_from_slice(self.ws.ydot.as_slice());
-            for l in 0..dof {
-                self.driver_moments[l] = if self.driven[l] {
-                    self.ws.tau[l] - self.tau[l]
-                } else {
-                    0.0
-                };
-            }
-        } else if !self.any_driven {
+        if implicit.is_none() && !self.any_driven {
             let yd = forward_dynamics_aba(self.model, &self.cfg, &self.y, &forces, &mut self.ws)
                 .map_err(at)?;
             self.ydot.copy_from_slice(yd);
@@ -426,7 +401,13 @@ impl<'a> System<'a> {
         } else {
             // Mixed forward and inverse dynamics in one O(N) pass (hybrid articulated body
             // algorithm): the free speeds' accelerations, and the generalized forces the
-            // driven joints take; the drivers supply those minus the passive moments.
+            // driven joints take; the drivers supply those minus the passive moments. With
+            // the damping taken at the end of an implicit step of length h.
+            let damping = implicit.map(|h| ImplicitDamping {
+                h,
+                joint: &self.joint_damping,
+                body: &self.body_damping,
+            });
             hybrid_dynamics_aba(
                 self.model,
                 &self.cfg,
@@ -434,7 +415,7 @@ impl<'a> System<'a> {
                 &forces,
                 &self.prescribed,
                 &self.ydot,
-                None,
+                damping.as_ref(),
                 &mut self.ws,
             )
             .map_err(at)?;
