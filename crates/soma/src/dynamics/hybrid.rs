@@ -18,7 +18,9 @@
 //! term also adds h B_k a_g to the bias.
 
 use super::workspace::Matrix6x3;
-use super::workspace::{gravity_acceleration, prepare, tau_at, validate, Workspace};
+use super::workspace::{
+    gravity_acceleration, prepare, prepare_spatial, tau_at, validate, Workspace,
+};
 use super::{DynamicsError, Forces};
 use crate::kinematics::Configuration;
 use crate::model::{Model, RootJoint};
@@ -63,7 +65,6 @@ pub fn hybrid_dynamics_aba(
 ) -> Result<(), DynamicsError> {
     validate(model, cfg, y, forces)?;
     let n = model.len();
-    let dof = 3 * n + 3;
     let names = |i: usize| crate::kinematics::coordinate_names(model)[i].clone();
     crate::kinematics::check_vector("prescribed accelerations", ydot_prescribed, n, names)?;
     if prescribed.len() != n + 1 {
@@ -102,6 +103,47 @@ pub fn hybrid_dynamics_aba(
         None => (0.0, &[][..], &[][..]),
     };
     prepare(model, cfg, y, forces.external, ws);
+    hybrid_core(model, forces, prescribed, ydot_prescribed, h, cj, bb, ws)?;
+    crate::kinematics::update_velocities(model, y, &mut ws.kin);
+    crate::kinematics::update_accelerations(model, y, ws.ydot.as_slice(), &mut ws.kin);
+    Ok(())
+}
+
+/// [`hybrid_dynamics_aba`] for the simulation's inner loop: no checks of the inputs (the
+/// caller guarantees a valid configuration, finite speeds, forces and damping of the right
+/// lengths), the positions already in `ws.kin` (from `update_positions` of this
+/// configuration), and no body velocities or accelerations in `ws.kin` afterwards (only
+/// `ws.ydot`, `ws.tau` and the spatial accelerations). Allocates nothing.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn hybrid_dynamics_aba_unchecked(
+    model: &Model,
+    y: &[f64],
+    forces: &Forces,
+    prescribed: &[bool],
+    ydot_prescribed: &[f64],
+    implicit: Option<&ImplicitDamping>,
+    ws: &mut Workspace,
+) -> Result<(), DynamicsError> {
+    let (h, cj, bb) = match implicit {
+        Some(d) => (d.h, d.joint, d.body),
+        None => (0.0, &[][..], &[][..]),
+    };
+    prepare_spatial(model, y, forces.external, ws);
+    hybrid_core(model, forces, prescribed, ydot_prescribed, h, cj, bb, ws)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn hybrid_core(
+    model: &Model,
+    forces: &Forces,
+    prescribed: &[bool],
+    ydot_prescribed: &[f64],
+    h: f64,
+    cj: &[Matrix3<f64>],
+    bb: &[Matrix6<f64>],
+    ws: &mut Workspace,
+) -> Result<(), DynamicsError> {
+    let n = model.len();
     let a_in = gravity_acceleration(&forces.gravity);
     let a_g = -a_in;
     for i in 0..n {
@@ -192,20 +234,20 @@ pub fn hybrid_dynamics_aba(
     let singular = DynamicsError::Singular { body: 1 };
     match (t_fixed, r_fixed) {
         (false, false) => {
-            yd = d.lu().solve(&rhs).ok_or(singular.clone())?;
+            yd = solve6(&d, &rhs).ok_or(singular.clone())?;
         }
         (true, false) => {
             let dtr: Matrix3<f64> = d.fixed_view::<3, 3>(3, 0).into_owned();
             let drr: Matrix3<f64> = d.fixed_view::<3, 3>(3, 3).into_owned();
             let r: Vector3<f64> = rhs.fixed_rows::<3>(3) - dtr * yd.fixed_rows::<3>(0);
-            let x = drr.lu().solve(&r).ok_or(singular.clone())?;
+            let x = solve3(&drr, &r).ok_or(singular.clone())?;
             yd.fixed_rows_mut::<3>(3).copy_from(&x);
         }
         (false, true) => {
             let dtt: Matrix3<f64> = d.fixed_view::<3, 3>(0, 0).into_owned();
             let dtr: Matrix3<f64> = d.fixed_view::<3, 3>(0, 3).into_owned();
             let r: Vector3<f64> = rhs.fixed_rows::<3>(0) - dtr * yd.fixed_rows::<3>(3);
-            let x = dtt.lu().solve(&r).ok_or(singular.clone())?;
+            let x = solve3(&dtt, &r).ok_or(singular.clone())?;
             yd.fixed_rows_mut::<3>(0).copy_from(&x);
         }
         (true, true) => {}
@@ -244,10 +286,30 @@ pub fn hybrid_dynamics_aba(
             }
         }
     }
-    debug_assert_eq!(ws.ydot.len(), dof);
-    crate::kinematics::update_velocities(model, y, &mut ws.kin);
-    crate::kinematics::update_accelerations(model, y, ws.ydot.as_slice(), &mut ws.kin);
     Ok(())
+}
+
+/// Solve a x = b by LU with partial pivoting, or None when a pivot is under 1e-12 of the
+/// largest diagonal entry (a singular articulated inertia: massless or inertia-free bodies).
+fn solve6(a: &Matrix6<f64>, b: &Vector6<f64>) -> Option<Vector6<f64>> {
+    let lu = a.lu();
+    let tol = 1e-12 * a.diagonal().amax();
+    let u = lu.u();
+    if tol.is_nan() || tol <= 0.0 || (0..6).any(|i| u[(i, i)].abs() <= tol) {
+        return None;
+    }
+    lu.solve(b)
+}
+
+/// [`solve6`] for 3x3.
+fn solve3(a: &Matrix3<f64>, b: &Vector3<f64>) -> Option<Vector3<f64>> {
+    let lu = a.lu();
+    let tol = 1e-12 * a.diagonal().amax();
+    let u = lu.u();
+    if tol.is_nan() || tol <= 0.0 || (0..3).any(|i| u[(i, i)].abs() <= tol) {
+        return None;
+    }
+    lu.solve(b)
 }
 
 /// The spatial damping B = Gᵀ C G (in R about O) of a force F(v_P) at a point P (p_OP in R, m)

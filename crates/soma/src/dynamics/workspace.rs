@@ -135,6 +135,16 @@ pub(crate) fn prepare(
     ws: &mut Workspace,
 ) {
     update_positions(model, cfg, &mut ws.kin);
+    prepare_spatial(model, y, external, ws);
+}
+
+/// [`prepare`] after the positions: `ws.kin` already holds the positions of the configuration.
+pub(crate) fn prepare_spatial(
+    model: &Model,
+    y: &[f64],
+    external: &[ExternalLoad],
+    ws: &mut Workspace,
+) {
     let kin = &ws.kin;
     for (i, b) in model.bodies().iter().enumerate() {
         let S = kin.S_0K[i];

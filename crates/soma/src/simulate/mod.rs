@@ -7,6 +7,7 @@ pub mod output;
 pub mod record;
 pub mod run;
 pub mod scenario;
+mod sci;
 pub mod semi_implicit;
 pub mod system;
 

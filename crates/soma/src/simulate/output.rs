@@ -391,7 +391,8 @@ fn write_atomic(dir: &Path, name: &str, bytes: &[u8]) -> Result<(), OutputError>
 /// A value in the files' number format.
 fn push_num(line: &mut String, sep: char, v: f64) {
     let v = v + 0.0; // -0 is written as 0
-    let _ = write!(line, "{sep}{v:.9e}");
+    line.push(sep);
+    super::sci::push_sci9(line, v);
 }
 
 /// A time in the files' time format.

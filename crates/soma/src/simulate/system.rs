@@ -21,9 +21,9 @@ use super::contact::{ground_damping, ground_force, ContactSphere, Ground};
 use super::functions::TimeFunction;
 use super::record::{ContactSample, EnergySample};
 use crate::dynamics::{
-    add_passive_moments, add_passive_moments_and_damping, forward_dynamics_aba,
-    hybrid_dynamics_aba, mass_matrix_crba, point_damping, DynamicsError, ExternalLoad, Forces,
-    ImplicitDamping, JointProperties, LoadFrame, Workspace,
+    add_passive_moments, add_passive_moments_and_damping, hybrid_dynamics_aba_unchecked,
+    mass_matrix_crba, point_damping, DynamicsError, ExternalLoad, Forces, ImplicitDamping,
+    JointProperties, LoadFrame, Workspace,
 };
 use crate::kinematics::{momenta, update_positions, update_velocities, Configuration};
 use crate::model::{Model, RootJoint};
@@ -127,7 +127,6 @@ pub struct System<'a> {
     prescribed: Vec<bool>,
     joint_damping: Vec<Matrix3<f64>>,
     body_damping: Vec<Matrix6<f64>>,
-    any_driven: bool,
 }
 
 /// Length of the state vector for N bodies.
@@ -155,7 +154,6 @@ impl<'a> System<'a> {
             driven[0..3].fill(true);
         }
         let prescribed: Vec<bool> = (0..=n).map(|b| driven[3 * b]).collect();
-        let any_driven = driven.iter().any(|d| *d);
         System {
             model,
             setup,
@@ -182,7 +180,6 @@ impl<'a> System<'a> {
             prescribed,
             joint_damping: vec![Matrix3::zeros(); n],
             body_damping: vec![Matrix6::zeros(); n],
-            any_driven,
         }
     }
 
@@ -393,24 +390,21 @@ impl<'a> System<'a> {
             external: &self.loads,
         };
         let at = |source| SimError::Dynamics { t, source };
-        if implicit.is_none() && !self.any_driven {
-            let yd = forward_dynamics_aba(self.model, &self.cfg, &self.y, &forces, &mut self.ws)
-                .map_err(at)?;
-            self.ydot.copy_from_slice(yd);
-            self.driver_moments.fill(0.0);
-        } else {
-            // Mixed forward and inverse dynamics in one O(N) pass (hybrid articulated body
-            // algorithm): the free speeds' accelerations, and the generalized forces the
-            // driven joints take; the drivers supply those minus the passive moments. With
-            // the damping taken at the end of an implicit step of length h.
+        {
+            // Forward dynamics, or mixed forward and inverse dynamics with drivers, in one
+            // O(N) pass (hybrid articulated body algorithm): the free speeds' accelerations,
+            // and the generalized forces the driven joints take; the drivers supply those
+            // minus the passive moments. With the damping taken at the end of an implicit
+            // step of length h.
             let damping = implicit.map(|h| ImplicitDamping {
                 h,
                 joint: &self.joint_damping,
                 body: &self.body_damping,
             });
-            hybrid_dynamics_aba(
+            // The configuration comes from unit quaternions, the state was checked finite above,
+            // and the positions are those of this configuration (computed for the contacts).
+            hybrid_dynamics_aba_unchecked(
                 self.model,
-                &self.cfg,
                 &self.y,
                 &forces,
                 &self.prescribed,
