@@ -6,6 +6,7 @@
 use crate::model::file::{parse_model, ModelFileError, Syntax};
 use crate::model::Model;
 
+pub mod geometric;
 pub mod scaling;
 pub mod tables;
 
