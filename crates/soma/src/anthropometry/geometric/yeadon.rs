@@ -68,6 +68,10 @@ pub struct PlacedSolid {
     pub density: f64,
     /// Mass, mass centre and inertia in its own frame (u, v, w).
     pub own: SolidProperties,
+    /// Its bottom and top stadia (None for the semi-ellipsoid).
+    pub stadia: Option<[Stadium; 2]>,
+    /// Its height (m).
+    pub height: f64,
     /// The centre of its bottom face (the lower stadium in Yeadon's zero configuration: the
     /// distal one for the limbs), from O1, components in R, m.
     pub bottom: Vector3<f64>,
@@ -182,6 +186,7 @@ impl Builder<'_> {
             group,
             density,
             own,
+            (Some([lower.stadium, upper.stadium]), height),
             bottom,
             axes_for(alignment),
             turn,
@@ -198,6 +203,7 @@ impl Builder<'_> {
         group: &'static str,
         density: f64,
         own: SolidProperties,
+        (stadia, height): (Option<[Stadium; 2]>, f64),
         bottom: Vector3<f64>,
         axes: Matrix3<f64>,
         turn: Option<(Matrix3<f64>, Vector3<f64>)>,
@@ -220,6 +226,8 @@ impl Builder<'_> {
             group,
             density,
             own,
+            stadia,
+            height,
             bottom,
             axes,
             properties,
@@ -384,6 +392,7 @@ fn build(measurements: &Measurements, scale: f64) -> Result<YeadonModel, Measure
         "head-neck",
         density,
         top,
+        (None, zs[8] - zs[7]),
         z(zs[7]),
         Matrix3::identity(),
         None,
