@@ -203,21 +203,28 @@ enum Command {
         output: Option<String>,
     },
     /// A 17-segment model of a given stature, mass and sex from a published segment table
-    /// (docs/segment-tables.md): `soma generate --stature 1.80 --mass 80 --sex male -o body.toml`.
+    /// (docs/segment-tables.md): `soma generate --stature 1.80 --mass 80 --sex male -o body.toml`;
+    /// or Yeadon's geometric model from body measurements (docs/measurements.md):
+    /// `soma generate --measurements body.toml -o model.toml`.
     #[command(allow_negative_numbers = true)]
     Generate {
-        /// Standing height, floor to vertex, m.
+        /// Standing height, floor to vertex, m (with a table).
         #[arg(long)]
-        stature: f64,
-        /// Body mass, kg.
+        stature: Option<f64>,
+        /// Body mass, kg (with a table; with --measurements, a measured mass that scales the
+        /// densities).
         #[arg(long)]
-        mass: f64,
-        /// male or female.
+        mass: Option<f64>,
+        /// male or female (with a table).
         #[arg(long)]
-        sex: String,
+        sex: Option<String>,
         /// deleva (de Leva 1996), dumas (Dumas et al. 2007) or huston (the built-in, scaled).
-        #[arg(long, default_value = "deleva")]
-        table: String,
+        #[arg(long)]
+        table: Option<String>,
+        /// A measurement file (soma's TOML, or the yeadon package's .txt): Yeadon's (1990)
+        /// geometric model instead of a table.
+        #[arg(long)]
+        measurements: Option<String>,
         /// Write to this file (atomically) instead of standard output.
         #[arg(short = 'o', long)]
         output: Option<String>,
@@ -368,8 +375,18 @@ fn run(command: Command) -> Result<(String, u8), CliError> {
             mass,
             sex,
             table,
+            measurements,
             output,
-        } => generate::run(stature, mass, &sex, &table, output.as_deref()),
+        } => generate::dispatch(
+            generate::Request {
+                stature,
+                mass,
+                sex,
+                table,
+                measurements,
+            },
+            output.as_deref(),
+        ),
     };
     text.map(|t| (t, 0))
 }
