@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs every test of soma: the Rust unit, integration and golden-file tests of the workspace,
 # and the peer checks against Pinocchio (Python, PyPI `pin`), and of the exported files against
-# Pinocchio, MuJoCo, OpenSim and biorbd (`mujoco`, `opensim`, `biorbd`), which this script
+# Pinocchio, MuJoCo, OpenSim and biorbd (`mujoco`, `opensim`, `biorbd`), and of the Yeadon model
+# against the `yeadon` package, which this script
 # installs with pinned versions (peers/requirements.txt) into .venv. This is the README's test command;
 # .ci/run calls it on a clean clone.
 set -euo pipefail

@@ -259,3 +259,30 @@ fn the_documented_example_parses_and_builds() {
     let y = yeadon_model(&m).unwrap();
     assert_eq!(y.model.len(), 17);
 }
+
+#[test]
+fn the_schema_lists_the_95_names_and_the_keys() {
+    let schema: serde_json::Value =
+        serde_json::from_str(include_str!("../../../../../docs/measurements.schema.json")).unwrap();
+    let req: Vec<&str> = schema["properties"]["measurements"]["required"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    assert_eq!(req, NAMES.to_vec());
+    let keys: Vec<&String> = schema["properties"].as_object().unwrap().keys().collect();
+    for k in [
+        "format",
+        "name",
+        "description",
+        "units",
+        "density",
+        "mass",
+        "symmetric",
+        "measurements",
+    ] {
+        assert!(keys.iter().any(|x| x.as_str() == k), "{k}");
+    }
+    assert_eq!(keys.len(), 8);
+}
