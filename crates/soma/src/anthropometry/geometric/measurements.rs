@@ -448,8 +448,14 @@ fn parse_toml(text: &str, file: Option<&str>) -> Result<Measurements, Measuremen
             MeasurementRule::Syntax(e.message().to_string()),
         );
         if let Some(span) = e.span() {
-            err.0.line = Some(line_of(text, span.start));
+            let line = line_of(text, span.start);
+            err.0.line = Some(line);
             err.0.column = Some(col_of(text, span.start));
+            // A value of the wrong type: name the key on that line.
+            let key = text.lines().nth(line - 1).and_then(|l| l.split_once('='));
+            err.0.measurement = key.map(|(k, _)| k.trim().to_string()).filter(|k| {
+                !k.is_empty() && k.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+            });
         }
         err
     })?;

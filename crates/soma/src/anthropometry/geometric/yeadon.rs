@@ -249,6 +249,49 @@ fn label_measurement(label: &str) -> &'static str {
     }
 }
 
+/// One limb hanging from its proximal joint: solid i between levels i and i + 1 at depths
+/// `depth[i]`, `depth[i + 1]` below `joint`; solids from `turn_from` on (the foot) turned forward
+/// about the level `turn_from` (the ankle).
+struct Limb<'a> {
+    prefix: &'a str,
+    labels: &'a [&'static str],
+    level_names: &'a [&'static str],
+    bodies: &'a [usize],
+    groups: &'a [&'static str],
+    levels: &'a [Level],
+    depth: &'a [f64],
+    joint: Vector3<f64>,
+    turn_from: Option<usize>,
+}
+
+fn push_limb(b: &mut Builder, l: &Limb) -> Result<(), MeasurementError> {
+    let z = |h: f64| Vector3::new(0.0, 0.0, h);
+    let p = l.prefix;
+    for i in 0..l.labels.len() {
+        let turn = l
+            .turn_from
+            .filter(|&f| i >= f)
+            .map(|f| (foot_turn(), l.joint - z(l.depth[f])));
+        b.push(
+            l.labels[i],
+            format!(
+                "{p}{i} {} - {p}{} {}",
+                l.level_names[i],
+                i + 1,
+                l.level_names[i + 1]
+            ),
+            l.bodies[i],
+            l.groups[i],
+            l.levels[i + 1],
+            l.levels[i],
+            l.depth[i + 1] - l.depth[i],
+            l.joint - z(l.depth[i + 1]),
+            turn,
+        )?;
+    }
+    Ok(())
+}
+
 /// Check that lengths measured from one level increase: each solid has a positive height.
 fn check_order(m: &Measurements, names: &[&'static str]) -> Result<(), MeasurementError> {
     for w in names.windows(2) {
@@ -440,25 +483,18 @@ fn build(measurements: &Measurements, scale: f64) -> Result<YeadonModel, Measure
             l4 + g(&n("6L")),
             l4 + g(&n("7L")),
         ];
-        let joint = Vector3::new(0.0, y, zs[4]);
-        for i in 0..7 {
-            b.push(
-                arm_labels[side][i],
-                format!(
-                    "{p}{i} {} - {p}{} {}",
-                    ARM_LEVELS[i],
-                    i + 1,
-                    ARM_LEVELS[i + 1]
-                ),
-                bodies[i],
-                arm_groups[i],
-                levels[i + 1],
-                levels[i],
-                depth[i + 1] - depth[i],
-                joint - z(depth[i + 1]),
-                None,
-            )?;
-        }
+        let limb = Limb {
+            prefix: p,
+            labels: &arm_labels[side],
+            level_names: &ARM_LEVELS,
+            bodies: &bodies,
+            groups: &arm_groups,
+            levels: &levels,
+            depth: &depth,
+            joint: Vector3::new(0.0, y, zs[4]),
+            turn_from: None,
+        };
+        push_limb(&mut b, &limb)?;
     }
 
     // Legs: hips at Ls0, ±w(Ls0)/4.
@@ -528,27 +564,18 @@ fn build(measurements: &Measurements, scale: f64) -> Result<YeadonModel, Measure
             l5 + l8,
             l5 + g(&n("9L")),
         ];
-        let hip = Vector3::new(0.0, y, 0.0);
-        let ankle = hip - z(l5);
-        for i in 0..9 {
-            let turn = (i >= 5).then(|| (foot_turn(), ankle));
-            b.push(
-                leg_labels[side][i],
-                format!(
-                    "{p}{i} {} - {p}{} {}",
-                    LEG_LEVELS[i],
-                    i + 1,
-                    LEG_LEVELS[i + 1]
-                ),
-                bodies[i],
-                leg_groups[i],
-                levels[i + 1],
-                levels[i],
-                depth[i + 1] - depth[i],
-                hip - z(depth[i + 1]),
-                turn,
-            )?;
-        }
+        let limb = Limb {
+            prefix: p,
+            labels: &leg_labels[side],
+            level_names: &LEG_LEVELS,
+            bodies: &bodies,
+            groups: &leg_groups,
+            levels: &levels,
+            depth: &depth,
+            joint: Vector3::new(0.0, y, 0.0),
+            turn_from: Some(5),
+        };
+        push_limb(&mut b, &limb)?;
     }
     assemble(m, measurements, b.solids, scale, &zs, shoulder_y, hip_y)
 }
