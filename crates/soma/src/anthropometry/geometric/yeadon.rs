@@ -62,7 +62,7 @@ pub struct PlacedSolid {
     pub levels: String,
     /// The soma body it belongs to.
     pub body: usize,
-    /// Its density group and density (kg/m³).
+    /// Its density group (a name of `DENSITY_GROUPS`).
     pub group: &'static str,
     /// ρ, kg/m³ (after any scaling to a measured mass).
     pub density: f64,
@@ -169,10 +169,8 @@ impl Builder<'_> {
         turn: Option<(Matrix3<f64>, Vector3<f64>)>,
     ) -> Result<(), MeasurementError> {
         let density = self.density(group);
-        let own = stadium_solid(density, &lower.stadium, &upper.stadium, height).map_err(|e| {
-            self.m
-                .error(label_measurement(label), MeasurementRule::Stadium(e))
-        })?;
+        let own = stadium_solid(density, &lower.stadium, &upper.stadium, height)
+            .map_err(|e| self.m.error(label, MeasurementRule::Stadium(e)))?;
         let alignment =
             if lower.alignment == Alignment::Sagittal || upper.alignment == Alignment::Sagittal {
                 Alignment::Sagittal
@@ -232,20 +230,6 @@ impl Builder<'_> {
             axes,
             properties,
         });
-    }
-}
-
-/// The measurement an error in a solid is reported against (its height's length).
-fn label_measurement(label: &str) -> &'static str {
-    match label {
-        "s0" => "Ls1L",
-        "s1" => "Ls2L",
-        "s2" => "Ls3L",
-        "s3" => "Ls4L",
-        "s4" => "Ls5L",
-        "s5" => "Ls6L",
-        "s6" => "Ls7L",
-        _ => "Ls8L",
     }
 }
 
