@@ -320,9 +320,18 @@ fn compare(y: &YeadonModel, peer: &Value, symmetric: bool) -> Measured {
         let d = model.inertia_about_mass_center.matrix - turned.inertia_about_mass_center.matrix;
         whole_inertia = d.abs().max() / turned.inertia_about_mass_center.matrix.abs().max();
     }
+    let whole = if symmetric {
+        format!(
+            "mass centre {:.2} mm, inertia {:.2} %",
+            1000.0 * whole_com,
+            100.0 * whole_inertia
+        )
+    } else {
+        "not compared (yeadon's right arm as measured)".to_string()
+    };
     eprintln!(
-        "  worst relative difference {:.2e} ({}); accounted: yeadon's extra width-axis moment up to {:.1} % of a solid's largest moment, cone mass centres moved up to {:.2} mm; whole body soma - yeadon (feet turned): mass centre {:.2} mm, inertia {:.2} %",
-        diff.worst, diff.what, 100.0 * extra, 1000.0 * mirror, 1000.0 * whole_com, 100.0 * whole_inertia
+        "  worst relative difference {:.2e} ({}); accounted: yeadon's extra width-axis moment up to {:.1} % of a solid's largest moment, cone mass centres moved up to {:.2} mm; whole body soma - yeadon (feet turned): {whole}",
+        diff.worst, diff.what, 100.0 * extra, 1000.0 * mirror
     );
     Measured {
         worst: diff.worst,
