@@ -1,0 +1,181 @@
+//! C3D marker files (points only), read with the `c3dio` crate: the marker labels
+//! (POINT:LABELS), the frame rate, the length unit (POINT:UNITS: mm, cm or m) and each
+//! marker's position per frame, converted to metres in the file's laboratory axes. A point
+//! with a negative residual is missing in that frame (the C3D convention).
+//!
+//! A file that is not a C3D file, or one cut short, is an [`ImportError`]; the parser is run
+//! so that a malformed file cannot take the process down (a panic inside it becomes an error).
+
+use super::ImportError;
+use nalgebra::Vector3;
+use std::path::Path;
+
+/// Marker trajectories from a C3D file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Markers {
+    /// The file (as given).
+    pub file: String,
+    /// POINT:LABELS, trimmed.
+    pub labels: Vec<String>,
+    /// Frames per second.
+    pub rate_hz: f64,
+    /// POINT:UNITS as written.
+    pub units: String,
+    /// The first frame's number (C3D frames count from 1).
+    pub first_frame: usize,
+    /// `positions[f][m]`: marker m in frame f, m, in the file's axes; `None` where missing.
+    pub positions: Vec<Vec<Option<Vector3<f64>>>>,
+}
+
+/// Metres per unit of a POINT:UNITS value.
+fn unit_scale(units: &str) -> Option<f64> {
+    match units.trim().to_ascii_lowercase().as_str() {
+        "mm" => Some(1e-3),
+        "cm" => Some(1e-2),
+        "m" => Some(1.0),
+        "in" | "inch" | "inches" => Some(0.0254),
+        _ => None,
+    }
+}
+
+/// Read the markers of a C3D file from its bytes (`file` names it in messages).
+pub fn parse_c3d(bytes: &[u8], file: &str) -> Result<Markers, ImportError> {
+    let parsed = std::panic::catch_unwind(|| c3dio::C3d::from_bytes(bytes));
+    let c3d = match parsed {
+        Ok(Ok(c)) => c,
+        Ok(Err(e)) => {
+            return Err(ImportError::file(
+                file,
+                format!("not a readable C3D file: {e:?}"),
+            ))
+        }
+        Err(_) => {
+            return Err(ImportError::file(
+                file,
+                "not a readable C3D file (the C3D reader failed on it: truncated or corrupt?)",
+            ))
+        }
+    };
+    let p = &c3d.points;
+    let units: String = p.units.iter().collect::<String>().trim().to_string();
+    let scale = unit_scale(&units).ok_or_else(|| {
+        ImportError::file(
+            file,
+            format!("POINT:UNITS `{units}` is not mm, cm, m or in"),
+        )
+    })?;
+    let rate_hz = f64::from(p.frame_rate);
+    if !(rate_hz.is_finite() && rate_hz > 0.0) {
+        return Err(ImportError::file(
+            file,
+            format!("the point frame rate {rate_hz} is not a positive number"),
+        ));
+    }
+    let n_markers = p.points.cols();
+    let mut labels: Vec<String> = p.labels.iter().map(|l| l.trim().to_string()).collect();
+    labels.resize(n_markers, String::new());
+    for (i, l) in labels.iter_mut().enumerate() {
+        if l.is_empty() {
+            *l = format!("M{:03}", i + 1);
+        }
+    }
+    let mut positions = Vec::with_capacity(p.points.rows());
+    for f in 0..p.points.rows() {
+        let mut row = Vec::with_capacity(n_markers);
+        for m in 0..n_markers {
+            let mp = &p.points[(f, m)];
+            let v = Vector3::new(
+                f64::from(mp.point[0]),
+                f64::from(mp.point[1]),
+                f64::from(mp.point[2]),
+            ) * scale;
+            row.push((mp.residual >= 0.0 && v.iter().all(|x| x.is_finite())).then_some(v));
+        }
+        positions.push(row);
+    }
+    Ok(Markers {
+        file: file.to_string(),
+        labels,
+        rate_hz,
+        units,
+        first_frame: usize::from(p.first_frame.max(1)),
+        positions,
+    })
+}
+
+/// Read the markers of a C3D file.
+pub fn load_c3d(path: &Path) -> Result<Markers, ImportError> {
+    let shown = path.display().to_string();
+    let bytes =
+        std::fs::read(path).map_err(|e| ImportError::file(&shown, format!("cannot read: {e}")))?;
+    parse_c3d(&bytes, &shown)
+}
+
+impl Markers {
+    /// The time of frame `f`, s, from the first frame.
+    pub fn time(&self, f: usize) -> f64 {
+        f as f64 / self.rate_hz
+    }
+
+    /// How many frames each marker is seen in.
+    pub fn visible_counts(&self) -> Vec<usize> {
+        (0..self.labels.len())
+            .map(|m| self.positions.iter().filter(|r| r[m].is_some()).count())
+            .collect()
+    }
+
+    /// The markers as CSV: `frame,time_s,<label>.x_m,<label>.y_m,<label>.z_m,...`, empty
+    /// fields where a marker is missing.
+    pub fn to_csv(&self) -> String {
+        let mut s = String::from("frame,time_s");
+        for l in &self.labels {
+            s.push_str(&format!(",{l}.x_m,{l}.y_m,{l}.z_m"));
+        }
+        s.push('\n');
+        for (f, row) in self.positions.iter().enumerate() {
+            s.push_str(&format!("{},{:.6}", f + self.first_frame, self.time(f)));
+            for p in row {
+                match p {
+                    Some(v) => s.push_str(&format!(",{:.6},{:.6},{:.6}", v.x, v.y, v.z)),
+                    None => s.push_str(",,,"),
+                }
+            }
+            s.push('\n');
+        }
+        s
+    }
+
+    /// The markers as an OpenSim `.trc` file (PathFileType 4, (X/Y/Z), units m, the file's
+    /// axes), empty fields where a marker is missing.
+    pub fn to_trc(&self, name: &str) -> String {
+        let n = self.positions.len();
+        let mut s = format!("PathFileType\t4\t(X/Y/Z)\t{name}\n");
+        s.push_str("DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n");
+        s.push_str(&format!(
+            "{r}\t{r}\t{n}\t{}\tm\t{r}\t{}\t{n}\n",
+            self.labels.len(),
+            self.first_frame,
+            r = self.rate_hz
+        ));
+        s.push_str("Frame#\tTime");
+        for l in &self.labels {
+            s.push_str(&format!("\t{l}\t\t"));
+        }
+        s.push_str("\n\t");
+        for i in 1..=self.labels.len() {
+            s.push_str(&format!("\tX{i}\tY{i}\tZ{i}"));
+        }
+        s.push_str("\n\n");
+        for (f, row) in self.positions.iter().enumerate() {
+            s.push_str(&format!("{}\t{:.6}", f + self.first_frame, self.time(f)));
+            for p in row {
+                match p {
+                    Some(v) => s.push_str(&format!("\t{:.6}\t{:.6}\t{:.6}", v.x, v.y, v.z)),
+                    None => s.push_str("\t\t\t"),
+                }
+            }
+            s.push('\n');
+        }
+        s
+    }
+}

@@ -1,0 +1,164 @@
+//! Import motions from the file formats of other tools (docs/motion-import.md):
+//!
+//! | file | format |
+//! |---|---|
+//! | `storage.rs` | OpenSim `.mot` / `.sto` (Storage), both the OpenSim 4 and the SIMM / OpenSim 3 headers |
+//! | `mapping.rs` | the mapping of a `.mot` coordinate set onto soma's joints (TOML), soma's own and OpenSim's full-body defaults |
+//! | `bvh.rs` | Biovision Hierarchy `.bvh`: skeleton and motion, any channel order |
+//! | `skeleton.rs` | the mapping of a BVH skeleton onto soma's 17 bodies, the CMU default |
+//! | `c3d.rs` | C3D marker trajectories (points only) |
+//!
+//! Every importer returns a [`crate::motion::Motion`] for a given model (or, for C3D, the
+//! markers), or an [`ImportError`] that names the file and the 1-based line.
+
+#![allow(non_snake_case)]
+
+pub mod bvh;
+pub mod c3d;
+pub mod mapping;
+pub mod skeleton;
+pub mod storage;
+
+use crate::model::Model;
+use crate::motion::Motion;
+use std::path::Path;
+use thiserror::Error;
+
+/// A motion file that cannot be imported: the file, the 1-based line where there is one, and
+/// what is wrong.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("{file}{}: {message}", line.map(|l| format!(":{l}")).unwrap_or_default())]
+pub struct ImportError {
+    /// The file (as given).
+    pub file: String,
+    /// 1-based line, where the fault has one.
+    pub line: Option<usize>,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl ImportError {
+    /// An error at a line of a file.
+    pub fn at(file: &str, line: usize, message: impl Into<String>) -> ImportError {
+        ImportError {
+            file: file.to_string(),
+            line: Some(line),
+            message: message.into(),
+        }
+    }
+
+    /// An error about a whole file.
+    pub fn file(file: &str, message: impl Into<String>) -> ImportError {
+        ImportError {
+            file: file.to_string(),
+            line: None,
+            message: message.into(),
+        }
+    }
+}
+
+/// The motion file formats.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MotionFormat {
+    /// OpenSim `.mot` / `.sto`.
+    Storage,
+    /// Biovision Hierarchy `.bvh`.
+    Bvh,
+}
+
+impl MotionFormat {
+    /// The format of a file from its name (`.mot`, `.sto`, `.bvh`, any case).
+    pub fn from_path(path: &Path) -> Option<MotionFormat> {
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        match ext.as_str() {
+            "mot" | "sto" => Some(MotionFormat::Storage),
+            "bvh" => Some(MotionFormat::Bvh),
+            _ => None,
+        }
+    }
+}
+
+/// How to import a motion file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImportOptions {
+    /// The format; `None`: from the file name.
+    pub format: Option<MotionFormat>,
+    /// A mapping file (TOML): a `.mot` coordinate mapping ([`mapping`]) or a BVH skeleton
+    /// mapping ([`skeleton`]); `None`: the defaults.
+    pub mapping: Option<std::path::PathBuf>,
+    /// BVH: metres per file length unit (0.01 for cm, 0.0254 for inches).
+    pub scale: f64,
+    /// BVH: the file's axes.
+    pub bvh_axes: bvh::BvhAxes,
+}
+
+impl Default for ImportOptions {
+    fn default() -> Self {
+        ImportOptions {
+            format: None,
+            mapping: None,
+            scale: 1.0,
+            bvh_axes: bvh::BvhAxes::default(),
+        }
+    }
+}
+
+/// Read a file's text, as an [`ImportError`] on failure.
+pub(crate) fn read_text(path: &Path) -> Result<String, ImportError> {
+    let shown = path.display().to_string();
+    let bytes =
+        std::fs::read(path).map_err(|e| ImportError::file(&shown, format!("cannot read: {e}")))?;
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let text = String::from_utf8_lossy(&e.as_bytes()[..at]).into_owned();
+        ImportError::at(
+            &shown,
+            crate::model::file::line_of(&text, at),
+            "not UTF-8 text",
+        )
+    })
+}
+
+/// Import a motion file (`.mot`, `.sto` or `.bvh`) for `model`, with `options`.
+pub fn load_motion(
+    model: &Model,
+    path: &Path,
+    options: &ImportOptions,
+) -> Result<Motion, ImportError> {
+    let shown = path.display().to_string();
+    let format = match options.format.or_else(|| MotionFormat::from_path(path)) {
+        Some(f) => f,
+        None => {
+            return Err(ImportError::file(
+                &shown,
+                "cannot tell the motion format from the file name (use .mot, .sto or .bvh, or give the format)",
+            ))
+        }
+    };
+    let text = read_text(path)?;
+    let mapping_text = match &options.mapping {
+        Some(p) => Some((p.display().to_string(), read_text(p)?)),
+        None => None,
+    };
+    match format {
+        MotionFormat::Storage => {
+            let table = storage::parse_storage(&text, &shown)?;
+            let map = match &mapping_text {
+                Some((f, t)) => mapping::CoordinateMapping::parse(t, f)?,
+                None => mapping::CoordinateMapping::default_for(model, &table)?,
+            };
+            map.apply(model, &table)
+        }
+        MotionFormat::Bvh => {
+            let b = bvh::parse_bvh(&text, &shown)?;
+            let map = match &mapping_text {
+                Some((f, t)) => skeleton::SkeletonMapping::parse(t, f)?,
+                None => skeleton::SkeletonMapping::cmu(),
+            };
+            map.apply(model, &b, options.scale, options.bvh_axes)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,335 @@
+//! The mapping of a BVH skeleton onto soma's bodies (a TOML file; the CMU default is
+//! `data/mappings/cmu-bvh.toml`, docs/motion-import.md):
+//!
+//! ```toml
+//! description = "..."
+//! [[segment]]
+//! joint = "left_shoulder"   # a soma joint: the body below it (upper left arm) is mapped
+//! bvh = "LeftArm"           # the BVH joint whose global orientation it follows
+//! toward = "LeftForeArm"    # optional: align the body's axis with the rest-pose bone to this
+//!                           # BVH joint ("end": the End Site)
+//! align = "lower"           # optional instead of toward: the lower body's rest correction
+//! ```
+//!
+//! Method. With G_k(t) the global orientation of body k's BVH joint (in soma's axes, after the
+//! file's axes are converted; G = I in the BVH rest pose, all channels zero), soma's absolute
+//! orientation is `S_0K(t) = G_k(t) C_k`, where C_k, the rest-pose correction, is the smallest
+//! rotation that turns the body's reference axis d_k (from Ok to the next joint's origin in
+//! soma's reference posture, or to the mass centre for a body with no higher body) onto the
+//! rest-pose bone direction b_k (from the BVH joint to `toward`). Then S_JK = S_0J^T S_0K with
+//! J = L(K). Bodies not mapped move with their lower body (S_JK = I).
+//!
+//! Approximation: the smallest rotation fixes the twist about the bone as the one with no
+//! twist from soma's reference; a rest pose whose bones are twisted relative to soma's (e.g.
+//! palms forward rather than facing the thighs) shows as a constant twist offset at that joint.
+//! The root position p_OO1_0 is the position of the BVH joint mapped to body 1 (scaled and
+//! converted), not soma's O1 exactly.
+
+use super::bvh::{Bvh, BvhAxes};
+use super::mapping::toml_error;
+use super::ImportError;
+use crate::kinematics::Configuration;
+use crate::model::file::line_of;
+use crate::model::Model;
+use crate::motion::Motion;
+use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+use serde::Deserialize;
+use toml::Spanned;
+
+/// The default mapping for the CMU mocap BVH conversion.
+pub const CMU: &str = include_str!("../../../../../data/mappings/cmu-bvh.toml");
+
+/// How a body's rest-pose correction C_k is found.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Align {
+    /// C_k = I: the BVH joint's rest axes are the body's reference axes.
+    None,
+    /// The smallest rotation from the body's reference axis onto the bone to this BVH joint
+    /// (`None`: to the End Site).
+    Toward(Option<String>),
+    /// The lower body's C_j.
+    Lower,
+}
+
+/// One mapped body.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SegmentMap {
+    /// The soma joint (the body below it is mapped).
+    pub joint: String,
+    /// The BVH joint.
+    pub bvh: String,
+    /// The rest-pose correction.
+    pub align: Align,
+    /// 1-based line in the mapping file, if from a file.
+    pub line: Option<usize>,
+}
+
+/// A mapping of a BVH skeleton onto soma's bodies.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SkeletonMapping {
+    /// Where it comes from.
+    pub source: String,
+    /// One line on what it is for.
+    pub description: String,
+    /// The mapped bodies.
+    pub segments: Vec<SegmentMap>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileSpec {
+    description: Option<String>,
+    segment: Vec<Spanned<SegmentSpec>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SegmentSpec {
+    joint: String,
+    bvh: String,
+    toward: Option<String>,
+    align: Option<String>,
+}
+
+/// The smallest rotation that turns unit vector `d` onto unit vector `b` (a half turn about
+/// an axis perpendicular to both when they are opposite).
+pub fn smallest_rotation(d: &Vector3<f64>, b: &Vector3<f64>) -> Matrix3<f64> {
+    match Rotation3::rotation_between(d, b) {
+        Some(r) => r.into_inner(),
+        None => {
+            let trial = if d.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+            let axis = Unit::new_normalize(d.cross(&trial));
+            Rotation3::from_axis_angle(&axis, std::f64::consts::PI).into_inner()
+        }
+    }
+}
+
+/// Body k's reference axis in soma (unit, R components): from Ok to the origin of its first
+/// higher body in the reference posture, or to its mass centre if it has none.
+pub fn reference_axis(model: &Model, k: usize) -> Vector3<f64> {
+    let child = model.bodies().iter().find(|b| b.lower == k);
+    let v = match (child, model.body(k)) {
+        (Some(c), _) => c.p_OjOk_J,
+        (None, Some(b)) => b.p_OkGk_K,
+        _ => Vector3::z(),
+    };
+    if v.norm() > 0.0 {
+        v.normalize()
+    } else {
+        Vector3::z()
+    }
+}
+
+impl SkeletonMapping {
+    /// Parse a mapping file's text (`file` names it in messages).
+    pub fn parse(text: &str, file: &str) -> Result<SkeletonMapping, ImportError> {
+        let spec: FileSpec = toml::from_str(text).map_err(|e| toml_error(text, file, &e))?;
+        let mut segments = Vec::new();
+        for s in &spec.segment {
+            let line = line_of(text, s.span().start);
+            let g = s.get_ref();
+            let align = match (&g.toward, g.align.as_deref()) {
+                (Some(_), Some(_)) => {
+                    return Err(ImportError::at(
+                        file,
+                        line,
+                        format!("segment {}: give `toward` or `align`, not both", g.joint),
+                    ))
+                }
+                (Some(t), None) if t == "end" => Align::Toward(None),
+                (Some(t), None) => Align::Toward(Some(t.clone())),
+                (None, Some("lower")) => Align::Lower,
+                (None, Some("none")) | (None, None) => Align::None,
+                (None, Some(o)) => {
+                    return Err(ImportError::at(
+                        file,
+                        line,
+                        format!("segment {}: align `{o}` is not `lower` or `none`", g.joint),
+                    ))
+                }
+            };
+            segments.push(SegmentMap {
+                joint: g.joint.clone(),
+                bvh: g.bvh.clone(),
+                align,
+                line: Some(line),
+            });
+        }
+        Ok(SkeletonMapping {
+            source: file.to_string(),
+            description: spec.description.unwrap_or_default(),
+            segments,
+        })
+    }
+
+    /// The CMU mocap BVH conversion (`data/mappings/cmu-bvh.toml`).
+    pub fn cmu() -> SkeletonMapping {
+        let mut m = SkeletonMapping::parse(CMU, "cmu-bvh.toml").unwrap_or(SkeletonMapping {
+            source: String::new(),
+            description: String::new(),
+            segments: vec![],
+        });
+        m.source = "default: CMU BVH skeleton (data/mappings/cmu-bvh.toml)".into();
+        for s in &mut m.segments {
+            s.line = None;
+        }
+        m
+    }
+
+    /// The motion of `model` that `bvh` describes, lengths times `scale` (m per file unit),
+    /// the file's axes `axes`.
+    pub fn apply(
+        &self,
+        model: &Model,
+        bvh: &Bvh,
+        scale: f64,
+        axes: BvhAxes,
+    ) -> Result<Motion, ImportError> {
+        let here = |line: Option<usize>, msg: String| match line {
+            Some(l) => ImportError::at(&self.source, l, msg),
+            None => ImportError::file(&bvh.file, format!("{msg} ({})", self.source)),
+        };
+        if !(scale.is_finite() && scale > 0.0) {
+            return Err(ImportError::file(
+                &bvh.file,
+                format!("the length scale {scale} is not a positive number (metres per file unit)"),
+            ));
+        }
+        let a = axes.to_soma();
+        let names = || {
+            let v: Vec<&str> = bvh.joints.iter().map(|j| j.name.as_str()).collect();
+            v.join(", ")
+        };
+        // Rest pose positions (file axes, file units).
+        let rest: Vec<Vector3<f64>> = {
+            let mut p: Vec<Vector3<f64>> = Vec::with_capacity(bvh.joints.len());
+            for j in &bvh.joints {
+                let v = match j.parent {
+                    Some(pi) => p[pi] + j.offset,
+                    None => j.offset,
+                };
+                p.push(v);
+            }
+            p
+        };
+        // body index (0-based) -> (bvh joint, C_k)
+        let mut map: Vec<Option<(usize, Matrix3<f64>)>> = vec![None; model.len()];
+        let mut order: Vec<(usize, &SegmentMap)> = Vec::new();
+        for s in &self.segments {
+            let body = model.find_joint(&s.joint).ok_or_else(|| {
+                here(
+                    s.line,
+                    format!("`{}` is not a joint of model {}", s.joint, model.name()),
+                )
+            })?;
+            let j = bvh.joint(&s.bvh).ok_or_else(|| {
+                here(
+                    s.line,
+                    format!(
+                        "segment {}: the BVH skeleton has no joint `{}` (its joints: {}); give a mapping file (--mapping)",
+                        s.joint,
+                        s.bvh,
+                        names()
+                    ),
+                )
+            })?;
+            if map[body.number - 1].is_some() {
+                return Err(here(s.line, format!("joint `{}` is mapped twice", s.joint)));
+            }
+            map[body.number - 1] = Some((j, Matrix3::identity()));
+            order.push((body.number - 1, s));
+        }
+        order.sort_by_key(|(b, _)| *b);
+        for (b, s) in &order {
+            let (j, _) = map[*b].unwrap_or((0, Matrix3::identity()));
+            let c = match &s.align {
+                Align::None => Matrix3::identity(),
+                Align::Lower => {
+                    let lower = model.bodies()[*b].lower;
+                    match lower.checked_sub(1).and_then(|l| map[l]) {
+                        Some((_, c)) => c,
+                        None => Matrix3::identity(),
+                    }
+                }
+                Align::Toward(t) => {
+                    let bone = match t {
+                        None => bvh.joints[j].end_site.ok_or_else(|| {
+                            here(
+                                s.line,
+                                format!("segment {}: BVH joint {} has no End Site", s.joint, s.bvh),
+                            )
+                        })?,
+                        Some(t) => {
+                            let c = bvh.joint(t).filter(|&c| is_below(bvh, c, j)).ok_or_else(|| {
+                                here(
+                                    s.line,
+                                    format!(
+                                        "segment {}: `{t}` is not a BVH joint below {} (its joints: {})",
+                                        s.joint,
+                                        s.bvh,
+                                        names()
+                                    ),
+                                )
+                            })?;
+                            rest[c] - rest[j]
+                        }
+                    };
+                    let b_soma = a * bone;
+                    if b_soma.norm() == 0.0 {
+                        return Err(here(
+                            s.line,
+                            format!("segment {}: the bone from {} has zero length", s.joint, s.bvh),
+                        ));
+                    }
+                    smallest_rotation(&reference_axis(model, b + 1), &b_soma.normalize())
+                }
+            };
+            map[*b] = Some((j, c));
+        }
+        let root = map[0].ok_or_else(|| {
+            here(
+                None,
+                "no BVH joint is mapped to soma's body 1 (the pelvis joint): the root".to_string(),
+            )
+        })?;
+        let mut frames = Vec::with_capacity(bvh.frames.len());
+        for f in 0..bvh.frames.len() {
+            let g = bvh.globals(f);
+            let mut s0: Vec<Matrix3<f64>> = Vec::with_capacity(model.len());
+            let mut c = Configuration {
+                p_OO1_0: a * g[root.0].1 * scale,
+                S_JK: Vec::with_capacity(model.len()),
+            };
+            for (i, b) in model.bodies().iter().enumerate() {
+                let lower = b.lower.checked_sub(1).map(|l| s0[l]);
+                let s = match map[i] {
+                    Some((j, ck)) => a * g[j].0 * a.transpose() * ck,
+                    None => lower.unwrap_or_else(Matrix3::identity),
+                };
+                c.S_JK.push(match lower {
+                    Some(l) => l.transpose() * s,
+                    None => s,
+                });
+                s0.push(s);
+            }
+            frames.push(c);
+        }
+        Ok(Motion {
+            source: format!("{} (BVH; {})", bvh.file, self.source),
+            time_s: (0..bvh.frames.len()).map(|i| i as f64 * bvh.frame_time).collect(),
+            frames,
+        })
+    }
+}
+
+/// Whether BVH joint `c` is in the subtree below joint `j`.
+fn is_below(bvh: &Bvh, c: usize, j: usize) -> bool {
+    let mut k = bvh.joints[c].parent;
+    while let Some(p) = k {
+        if p == j {
+            return true;
+        }
+        k = bvh.joints[p].parent;
+    }
+    false
+}
