@@ -4,6 +4,7 @@
 mod dynamics_report;
 mod export;
 mod generate;
+mod import;
 mod kinematics_report;
 mod report;
 mod simulate;
@@ -162,16 +163,50 @@ enum Command {
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
-    /// Inverse dynamics at a state: the joint moments (and the root's residual force and
-    /// moment) that give the state's speed rates.
+    /// Inverse dynamics at a state (`--state`): the joint moments (and the root's residual
+    /// force and moment) that give the state's speed rates; or over a motion (`--motion`, a
+    /// .mot/.sto or .bvh file; docs/motion-import.md): the joint moments at every sample, from
+    /// the filtered and differentiated motion.
     Inverse {
         /// A built-in model name or a model file [default: huston-male-50].
         model: Option<String>,
         /// The state file, with `speed_rates` (docs/pose-format.md).
+        #[arg(long, conflicts_with = "motion")]
+        state: Option<String>,
+        /// A motion file (.mot, .sto, .bvh).
         #[arg(long)]
-        state: String,
+        motion: Option<String>,
+        #[command(flatten)]
+        motion_args: import::MotionArgs,
+        /// The low-pass cut-off, Hz [default: 6] (zero-lag 4th-order Butterworth).
+        #[arg(long)]
+        cutoff: Option<f64>,
+        /// Differentiate the raw samples, with no filter.
+        #[arg(long = "no-filter")]
+        no_filter: bool,
+        /// Gravity and external loads (with their time windows) of this scenario (a file or a
+        /// built-in name, e.g. `lift`).
+        #[arg(long = "loads-from")]
+        loads_from: Option<String>,
+        /// With --motion: write the joint moments CSV here (atomically).
+        #[arg(short = 'o', long)]
+        output: Option<String>,
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
+    },
+    /// A motion file (.mot, .sto, .bvh) or C3D marker file: a summary; with -o, the motion as
+    /// a soma .mot, or the markers as .csv or .trc (docs/motion-import.md).
+    Import {
+        /// The file.
+        file: String,
+        /// A built-in model name or a model file [default: huston-male-50].
+        #[arg(long)]
+        model: Option<String>,
+        #[command(flatten)]
+        motion_args: import::MotionArgs,
+        /// Write the motion (.mot) or the markers (.csv, .trc) here (atomically).
+        #[arg(short = 'o', long)]
+        output: Option<String>,
     },
     /// The partial angular velocity array in a pose, laid out like Huston's Table 11.6.
     Partials {
@@ -333,12 +368,45 @@ fn run(command: Command) -> Result<(String, u8), CliError> {
         Command::Inverse {
             model,
             state,
+            motion,
+            motion_args,
+            cutoff,
+            no_filter,
+            loads_from,
+            output,
             format,
         } => {
             let m = resolve_model(model.as_deref().unwrap_or(DEFAULT_MODEL))?;
-            let p = load_pose(&m, Path::new(&state))?;
-            dynamics_report::inverse(&m, &p, &state, format)
-                .map_err(|e| CliError(format!("model {}, state {state}: {}", m.name(), e.0)))
+            match (state, motion) {
+                (Some(state), None) => {
+                    let p = load_pose(&m, Path::new(&state))?;
+                    dynamics_report::inverse(&m, &p, &state, format).map_err(|e| {
+                        CliError(format!("model {}, state {state}: {}", m.name(), e.0))
+                    })
+                }
+                (None, Some(motion)) => import::inverse_motion(
+                    &m,
+                    &motion,
+                    &motion_args,
+                    cutoff,
+                    no_filter,
+                    loads_from.as_deref(),
+                    output.as_deref(),
+                    format,
+                ),
+                _ => Err(CliError(
+                    "inverse needs --state FILE (one state) or --motion FILE (a motion)".into(),
+                )),
+            }
+        }
+        Command::Import {
+            file,
+            model,
+            motion_args,
+            output,
+        } => {
+            let m = resolve_model(model.as_deref().unwrap_or(DEFAULT_MODEL))?;
+            import::import(&m, &file, &motion_args, output.as_deref())
         }
         Command::Partials {
             model,

@@ -1116,7 +1116,7 @@ fn speed_names(joints: &[String]) -> Vec<String> {
 }
 
 /// `root.fx_N`, ..., `<joint>.mx_Nm`, ...
-fn moment_names(joints: &[String]) -> Vec<String> {
+pub fn moment_names(joints: &[String]) -> Vec<String> {
     let mut v: Vec<String> = ["root.fx_N", "root.fy_N", "root.fz_N"]
         .map(String::from)
         .to_vec();

@@ -1,0 +1,281 @@
+//! Inverse dynamics over a motion (an imported `.mot` / `.bvh`, or a simulation's
+//! trajectory): smoothing, differentiation, then the recursive Newton-Euler algorithm at every
+//! sample (docs/motion-import.md).
+//!
+//! 1. The generalized coordinates q(t) of each sample (Huston Table 11.2: the root position,
+//!    m, and each joint's Bryant angles, rad), the angles unwrapped (no 2π jumps).
+//! 2. Each coordinate low-pass filtered by the zero-lag 4th-order Butterworth filter
+//!    ([`crate::signal::butterworth_zero_lag`], default cut-off 6 Hz, Winter's practice for
+//!    gross human motion), or not at all.
+//! 3. Their rates q̇ and q̈ by three-point central differences
+//!    ([`crate::signal::derivatives`]).
+//! 4. The generalized speeds y (Huston Table 11.5) and their rates ẏ: for the root,
+//!    y1..3 = ṗ_OO1 and ẏ1..3 = p̈_OO1; for body k, the angular velocity of Bk relative to
+//!    Bj in Bj's frame, `y_k = W(α, β) θ̇` and `ẏ_k = W θ̈ + Ẇ θ̇` (Huston 11.7, and its time
+//!    derivative), with θ = (α, β, γ) the filtered angles.
+//! 5. τ = RNEA(q, y, ẏ) under gravity and the external loads active at t: τ[0..3] the residual
+//!    force on B1 at O1 and τ[3..6] the residual moment (R components, what the surroundings
+//!    supply), τ[3k..3k+3] the moment of Bj = L(Bk) on Bk at their joint, in Bj's frame, N m.
+//!
+//! The postures used are the filtered ones. Bryant angles are singular at cos β = 0: a motion
+//! that passes within [`crate::rotation::SINGULARITY_TOLERANCE`] of it is refused at that sample.
+
+#![allow(non_snake_case)]
+
+use crate::dynamics::{inverse_dynamics, DynamicsError, Forces, Workspace, DEFAULT_GRAVITY};
+use crate::kinematics::{Configuration, KinematicsError};
+use crate::model::Model;
+use crate::motion::{Motion, MotionError};
+use crate::rotation::{bryant_rate_matrix, bryant_rate_matrix_derivative};
+use crate::signal::{butterworth_zero_lag, derivatives, unwrap_angles, FilterError};
+use crate::simulate::TimedLoad;
+use nalgebra::{Vector3, Vector6};
+use thiserror::Error;
+
+/// The default low-pass cut-off, Hz (Winter 2009: 4-8 Hz for gross human motion).
+pub const DEFAULT_CUTOFF_HZ: f64 = 6.0;
+
+/// Largest relative spread of the sampling intervals that filtering accepts.
+pub const UNIFORM_SAMPLING_TOLERANCE: f64 = 0.01;
+
+/// How to compute the inverse dynamics of a motion.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InverseSettings {
+    /// Low-pass cut-off, Hz; `None`: no filtering (differences of the raw samples).
+    pub cutoff_hz: Option<f64>,
+    /// Gravity in R, m/s^2.
+    pub gravity: Vector3<f64>,
+    /// External loads, each active for start <= t <= end.
+    pub loads: Vec<TimedLoad>,
+}
+
+impl Default for InverseSettings {
+    fn default() -> Self {
+        InverseSettings {
+            cutoff_hz: Some(DEFAULT_CUTOFF_HZ),
+            gravity: DEFAULT_GRAVITY,
+            loads: Vec::new(),
+        }
+    }
+}
+
+/// The inverse dynamics of every sample of a motion.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InverseMotion {
+    /// Sample times, s.
+    pub time_s: Vec<f64>,
+    /// Filtered generalized coordinates per sample (m, rad), unwrapped.
+    pub q: Vec<Vec<f64>>,
+    /// Generalized speeds y per sample (m/s, rad/s).
+    pub y: Vec<Vec<f64>>,
+    /// Their rates ẏ per sample (m/s^2, rad/s^2).
+    pub ydot: Vec<Vec<f64>>,
+    /// Generalized forces τ per sample (N for 0..3, N m after).
+    pub tau: Vec<Vec<f64>>,
+    /// The sampling rate, Hz (mean).
+    pub sample_hz: f64,
+}
+
+/// Why a motion's inverse dynamics cannot be computed.
+#[derive(Debug, PartialEq, Error)]
+pub enum InverseMotionError {
+    /// The motion does not fit the model.
+    #[error(transparent)]
+    Motion(#[from] MotionError),
+    /// Fewer than 3 samples: no differences.
+    #[error("the motion has {0} samples; speeds and accelerations need at least 3")]
+    TooShort(usize),
+    /// The sampling is not uniform enough to filter.
+    #[error("sample intervals from {min} s to {max} s: the filter needs uniform sampling (spread within {tol}%), or give no cut-off", tol = UNIFORM_SAMPLING_TOLERANCE * 100.0)]
+    NonUniform {
+        /// Shortest interval, s.
+        min: f64,
+        /// Longest, s.
+        max: f64,
+    },
+    /// A filter that cannot be applied.
+    #[error(transparent)]
+    Filter(#[from] FilterError),
+    /// A posture at the Bryant-angle singularity.
+    #[error("t = {time} s: joint {joint}: {source}")]
+    Singular {
+        /// Sample time, s.
+        time: f64,
+        /// The joint.
+        joint: String,
+        /// Why.
+        source: KinematicsError,
+    },
+    /// The dynamics failed at a sample.
+    #[error("t = {time} s: {source}")]
+    Dynamics {
+        /// Sample time, s.
+        time: f64,
+        /// Why.
+        source: DynamicsError,
+    },
+}
+
+/// Inverse dynamics of every sample of `motion` (steps in the module doc).
+pub fn inverse_dynamics_of_motion(
+    model: &Model,
+    motion: &Motion,
+    settings: &InverseSettings,
+) -> Result<InverseMotion, InverseMotionError> {
+    motion.validate(model)?;
+    let n = motion.time_s.len();
+    if n < 3 {
+        return Err(InverseMotionError::TooShort(n));
+    }
+    let t = &motion.time_s;
+    let m = 3 * model.len() + 3;
+    // Coordinates per sample, then per coordinate (columns).
+    let mut cols = vec![vec![0.0; n]; m];
+    for (i, c) in motion.frames.iter().enumerate() {
+        let q = c.coordinates().map_err(|e| {
+            let joint = match &e {
+                KinematicsError::Singular { body, .. } => model
+                    .body(*body)
+                    .map(|b| b.joint.clone())
+                    .unwrap_or_default(),
+                _ => String::new(),
+            };
+            InverseMotionError::Singular {
+                time: t[i],
+                joint,
+                source: e,
+            }
+        })?;
+        for (j, v) in q.into_iter().enumerate() {
+            cols[j][i] = v;
+        }
+    }
+    for col in cols.iter_mut().skip(3) {
+        unwrap_angles(col);
+    }
+    let dts: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+    let mean = (t[n - 1] - t[0]) / (n - 1) as f64;
+    let sample_hz = 1.0 / mean;
+    if let Some(fc) = settings.cutoff_hz {
+        let (lo, hi) = dts
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(a, b), &d| (a.min(d), b.max(d)));
+        if (hi - lo) > UNIFORM_SAMPLING_TOLERANCE * mean {
+            return Err(InverseMotionError::NonUniform { min: lo, max: hi });
+        }
+        for col in cols.iter_mut() {
+            *col = butterworth_zero_lag(col, sample_hz, fc)?;
+        }
+    }
+    let rates: Vec<(Vec<f64>, Vec<f64>)> = cols.iter().map(|c| derivatives(t, c)).collect();
+    let mut ws = Workspace::new(model);
+    let mut out = InverseMotion {
+        time_s: t.clone(),
+        q: Vec::with_capacity(n),
+        y: Vec::with_capacity(n),
+        ydot: Vec::with_capacity(n),
+        tau: Vec::with_capacity(n),
+        sample_hz,
+    };
+    let mut loads = Vec::with_capacity(settings.loads.len());
+    for i in 0..n {
+        let q: Vec<f64> = cols.iter().map(|c| c[i]).collect();
+        let qd: Vec<f64> = rates.iter().map(|r| r.0[i]).collect();
+        let qdd: Vec<f64> = rates.iter().map(|r| r.1[i]).collect();
+        let mut y = vec![0.0; m];
+        let mut ydot = vec![0.0; m];
+        y[..3].copy_from_slice(&qd[..3]);
+        ydot[..3].copy_from_slice(&qdd[..3]);
+        for k in 0..model.len() {
+            let r = 3 * k + 3..3 * k + 6;
+            let (a, b) = (q[r.start], q[r.start + 1]);
+            let th_d = Vector3::from_column_slice(&qd[r.clone()]);
+            let th_dd = Vector3::from_column_slice(&qdd[r.clone()]);
+            let w = bryant_rate_matrix(a, b);
+            let wd = bryant_rate_matrix_derivative(a, b, th_d[0], th_d[1]);
+            y[r.clone()].copy_from_slice((w * th_d).as_slice());
+            ydot[r].copy_from_slice((w * th_dd + wd * th_d).as_slice());
+        }
+        let cfg = Configuration::from_coordinates(model, &q).map_err(|e| {
+            InverseMotionError::Dynamics {
+                time: t[i],
+                source: e.into(),
+            }
+        })?;
+        loads.clear();
+        loads.extend(
+            settings
+                .loads
+                .iter()
+                .filter(|l| t[i] >= l.start && t[i] <= l.end)
+                .map(|l| l.load),
+        );
+        let forces = Forces {
+            gravity: settings.gravity,
+            tau: &[],
+            external: &loads,
+        };
+        let tau = inverse_dynamics(model, &cfg, &y, &ydot, &forces, &mut ws)
+            .map_err(|e| InverseMotionError::Dynamics {
+                time: t[i],
+                source: e,
+            })?
+            .to_vec();
+        out.q.push(q);
+        out.y.push(y);
+        out.ydot.push(ydot);
+        out.tau.push(tau);
+    }
+    Ok(out)
+}
+
+impl InverseMotion {
+    /// The joint moments as CSV: `time_s`, `root.fx_N`..`root.fz_N` (the residual force on B1
+    /// at O1, R components), then `<joint>.mx_Nm`, `.my_Nm`, `.mz_Nm` per body (for the
+    /// pelvis joint the residual moment about O1 in R; for the others the moment of the lower
+    /// body on the body, in the lower body's frame): the columns of `soma simulate`'s
+    /// `joint_moments.csv`.
+    pub fn moments_csv(&self, model: &Model) -> String {
+        let names = crate::simulate::output::moment_names(
+            &model.bodies().iter().map(|b| b.joint.clone()).collect::<Vec<_>>(),
+        );
+        let mut s = String::from("time_s");
+        for n in &names {
+            s.push(',');
+            s.push_str(n);
+        }
+        s.push('\n');
+        for (t, tau) in self.time_s.iter().zip(&self.tau) {
+            s.push_str(&format!("{t:.9}"));
+            for v in tau {
+                s.push_str(&format!(",{v:.9e}"));
+            }
+            s.push('\n');
+        }
+        s
+    }
+
+    /// The largest norm of each triple of τ and its time, `(peak, t s)`: index 0 the root
+    /// residual force (N), index k the moment at body k's joint (N m; for k = 1 the root
+    /// residual moment).
+    pub fn peaks(&self) -> Vec<(f64, f64)> {
+        let m = self.tau.first().map_or(0, Vec::len);
+        (0..m / 3)
+            .map(|j| {
+                let mut best = (0.0, self.time_s.first().copied().unwrap_or(0.0));
+                for (t, tau) in self.time_s.iter().zip(&self.tau) {
+                    let v = Vector3::new(tau[3 * j], tau[3 * j + 1], tau[3 * j + 2]).norm();
+                    if v > best.0 {
+                        best = (v, *t);
+                    }
+                }
+                best
+            })
+            .collect()
+    }
+
+    /// The spatial residual (force, moment) on the root at sample i, R components.
+    pub fn root_residual(&self, i: usize) -> Vector6<f64> {
+        Vector6::from_column_slice(&self.tau[i][0..6])
+    }
+}
