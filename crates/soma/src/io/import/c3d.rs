@@ -71,6 +71,18 @@ pub fn parse_c3d(bytes: &[u8], file: &str) -> Result<Markers, ImportError> {
             format!("the point frame rate {rate_hz} is not a positive number"),
         ));
     }
+    let expected = usize::from(p.last_frame).saturating_sub(usize::from(p.first_frame)) + 1;
+    if p.last_frame >= p.first_frame && p.points.rows() < expected {
+        return Err(ImportError::file(
+            file,
+            format!(
+                "{} frames of points, but the header says frames {} to {} (truncated file?)",
+                p.points.rows(),
+                p.first_frame,
+                p.last_frame
+            ),
+        ));
+    }
     let n_markers = p.points.cols();
     let mut labels: Vec<String> = p.labels.iter().map(|l| l.trim().to_string()).collect();
     labels.resize(n_markers, String::new());
