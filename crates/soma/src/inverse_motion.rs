@@ -279,3 +279,123 @@ impl InverseMotion {
         Vector6::from_column_slice(&self.tau[i][0..6])
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::anthropometry::load_builtin;
+    use std::f64::consts::TAU;
+
+    /// The left elbow on β(t) = A sin(2π f t), 100 Hz for 3 s, everything else still.
+    fn sinusoid(m: &Model, amp: f64, f: f64) -> Motion {
+        let mut time_s = Vec::new();
+        let mut frames = Vec::new();
+        for i in 0..=300 {
+            let t = i as f64 * 0.01;
+            let mut c = Configuration::reference(m);
+            c.p_OO1_0.z = 1.0;
+            c.S_JK[4] = crate::rotation::bryant_matrix(0.0, amp * (TAU * f * t).sin(), 0.0);
+            time_s.push(t);
+            frames.push(c);
+        }
+        Motion {
+            source: "sinusoid".into(),
+            time_s,
+            frames,
+        }
+    }
+
+    /// Largest error of the elbow's speed y (β̇) and rate ẏ (β̈) against the exact values,
+    /// relative to their amplitudes, over samples 50..=250 (0.5 s to 2.5 s).
+    fn errors(r: &InverseMotion, amp: f64, f: f64) -> (f64, f64) {
+        let w = TAU * f;
+        let (mut ev, mut ea) = (0.0f64, 0.0f64);
+        for i in 50..=250 {
+            let t = r.time_s[i];
+            let v = amp * w * (w * t).cos();
+            let a = -amp * w * w * (w * t).sin();
+            // Body 5 is index 4: speeds 3*4+3 .. +6; β is the second component.
+            ev = ev.max((r.y[i][16] - v).abs() / (amp * w));
+            ea = ea.max((r.ydot[i][16] - a).abs() / (amp * w * w));
+            assert!(r.y[i][15].abs() < 1e-12 && r.y[i][17].abs() < 1e-12);
+        }
+        (ev, ea)
+    }
+
+    #[test]
+    fn sinusoid_speeds_and_accelerations_match_the_exact_ones() {
+        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let (amp, f) = (0.8, 1.0);
+        let motion = sinusoid(&m, amp, f);
+        let raw = inverse_dynamics_of_motion(
+            &m,
+            &motion,
+            &InverseSettings {
+                cutoff_hz: None,
+                ..InverseSettings::default()
+            },
+        )
+        .unwrap();
+        let (ev, ea) = errors(&raw, amp, f);
+        // Central differences: relative error (ωh)²/6 = 6.6e-4 for β̇, (ωh)²/12 for β̈.
+        assert!(ev < 7e-4 && ea < 4e-4, "raw: {ev:e} {ea:e}");
+        let filtered = inverse_dynamics_of_motion(&m, &motion, &InverseSettings::default()).unwrap();
+        let (fv, fa) = errors(&filtered, amp, f);
+        // 1 Hz is far below the 6 Hz cut-off: the 4th-order filter passes it within 0.1 %.
+        assert!(fv < 2e-3 && fa < 2e-3, "filtered: {fv:e} {fa:e}");
+        // The elbow moment against RNEA on the exact speeds and rates.
+        let mut ws = Workspace::new(&m);
+        let mut worst = 0.0f64;
+        let mut peak = 0.0f64;
+        for i in 50..=250 {
+            let t = motion.time_s[i];
+            let w = TAU * f;
+            let mut y = vec![0.0; 3 * m.len() + 3];
+            let mut yd = y.clone();
+            y[16] = amp * w * (w * t).cos();
+            yd[16] = -amp * w * w * (w * t).sin();
+            let tau = inverse_dynamics(&m, &motion.frames[i], &y, &yd, &Forces::default(), &mut ws)
+                .unwrap();
+            worst = worst.max((tau[16] - filtered.tau[i][16]).abs());
+            peak = peak.max(tau[16].abs());
+        }
+        assert!(worst < 3e-3 * peak, "elbow moment error {worst} of {peak} N m");
+    }
+
+    #[test]
+    fn faults() {
+        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let mut motion = sinusoid(&m, 0.5, 1.0);
+        motion.time_s[100] += 0.003;
+        assert!(matches!(
+            inverse_dynamics_of_motion(&m, &motion, &InverseSettings::default()),
+            Err(InverseMotionError::NonUniform { .. })
+        ));
+        let s = InverseSettings {
+            cutoff_hz: Some(60.0),
+            ..InverseSettings::default()
+        };
+        let motion = sinusoid(&m, 0.5, 1.0);
+        assert!(matches!(
+            inverse_dynamics_of_motion(&m, &motion, &s),
+            Err(InverseMotionError::Filter(_))
+        ));
+        let mut short = motion.clone();
+        short.time_s.truncate(2);
+        short.frames.truncate(2);
+        assert_eq!(
+            inverse_dynamics_of_motion(&m, &short, &InverseSettings::default()),
+            Err(InverseMotionError::TooShort(2))
+        );
+        let mut singular = motion;
+        singular.frames[10].S_JK[4] =
+            crate::rotation::bryant_matrix(0.0, std::f64::consts::FRAC_PI_2, 0.0);
+        match inverse_dynamics_of_motion(&m, &singular, &InverseSettings::default()) {
+            Err(InverseMotionError::Singular { joint, time, .. }) => {
+                assert_eq!(joint, "left_elbow");
+                assert!((time - 0.1).abs() < 1e-12);
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+}
