@@ -451,11 +451,13 @@ fn cmu_fixture_imports_with_the_default_mapping() {
     assert!((d.S_0K[11] * down - bone).norm() < 1e-12);
     // Root: Hips position (0, 17.8, 0) units -> soma z = 17.8 * 0.056444 m.
     assert!((motion.frames[0].p_OO1_0.z - 17.8 * 0.056444).abs() < 1e-12);
-    // Frame 3 bends the left elbow 90 degrees about the file's Y axis (soma's up in the
-    // T-pose): the forearm turns forward.
+    // Frame 3 bends the left elbow 80 degrees about the file's Y axis (soma's up in the
+    // T-pose): the forearm turns forward, 10 degrees short of straight ahead. (90 degrees
+    // would be the Bryant singularity of the elbow, beta = -90 degrees.)
     update_positions(&m, &motion.frames[2], &mut d);
     let fore = d.S_0K[4] * down;
-    assert!(fore.x > 0.99, "{fore}");
+    let a = 80f64.to_radians();
+    assert!((fore - Vector3::new(a.sin(), a.cos(), 0.0)).norm() < 1e-12, "{fore}");
 }
 
 #[test]

@@ -1,0 +1,240 @@
+//! Golden-file and round-trip tests of `soma import` and `soma inverse --motion`: the
+//! simulation round trip (a simulated lift's trajectory.mot, read back and run through
+//! inverse dynamics, against the simulation's own joint moments), summaries of each format,
+//! and every bad-input path. Snapshots live in `tests/snapshots/import__*.snap`.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/motion");
+
+/// A fresh folder for one test, with the motion fixtures copied in (so that messages name
+/// short relative paths).
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("soma-import-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    for e in std::fs::read_dir(FIXTURES).unwrap() {
+        let e = e.unwrap();
+        std::fs::copy(e.path(), d.join(e.file_name())).unwrap();
+    }
+    let c3d = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../soma/tests/fixtures/c3d-org-sample02-pc_int.c3d");
+    std::fs::copy(c3d, d.join("pc_int.c3d")).unwrap();
+    d
+}
+
+/// Run `soma` in `dir`; returns "exit: N", stdout and stderr.
+fn soma_in(dir: &Path, args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_soma"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("run soma");
+    format!(
+        "exit: {}\n--- stdout\n{}--- stderr\n{}",
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    )
+}
+
+/// Write `text` into `dir/name` (a bad file made from a good one).
+fn write(dir: &Path, name: &str, text: &str) {
+    std::fs::write(dir.join(name), text).unwrap();
+}
+
+fn read(dir: &Path, name: &str) -> String {
+    std::fs::read_to_string(dir.join(name)).unwrap()
+}
+
+/// A CSV's header and rows.
+fn csv(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut lines = text.lines();
+    let h = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (h, rows)
+}
+
+/// The numbers of a .mot file's rows after its labels.
+fn mot_numbers(text: &str) -> Vec<Vec<f64>> {
+    let body = text.split("endheader\n").nth(1).unwrap();
+    body.lines()
+        .skip(1)
+        .map(|l| l.split_whitespace().map(|v| v.parse().unwrap()).collect())
+        .collect()
+}
+
+#[test]
+fn lift_round_trip_through_import_and_inverse_dynamics() {
+    let d = scratch("lift");
+    let sim = soma_in(&d, &["simulate", "lift", "--out", "lift-out", "--quiet"]);
+    assert!(sim.starts_with("exit: 0"), "{sim}");
+    // 1. The simulation's trajectory.mot reads back to the same motion (to print precision):
+    //    written again by `soma import -o`, every number agrees to 10 significant digits.
+    let imp = soma_in(&d, &["import", "lift-out/trajectory.mot", "-o", "back.mot"]);
+    assert!(imp.starts_with("exit: 0"), "{imp}");
+    let a = mot_numbers(&read(&d, "lift-out/trajectory.mot"));
+    let b = mot_numbers(&read(&d, "back.mot"));
+    assert_eq!(a.len(), 301);
+    assert_eq!(a.len(), b.len());
+    let mut worst = 0.0f64;
+    for (ra, rb) in a.iter().zip(&b) {
+        assert_eq!(ra.len(), rb.len());
+        for (x, y) in ra.iter().zip(rb) {
+            worst = worst.max((x - y).abs() / (1e-9 + x.abs()));
+        }
+    }
+    assert!(worst < 2e-9, "relative difference {worst}");
+    // 2. Inverse dynamics of the imported motion, with the scenario's loads (the 10 kg box
+    //    from 0.8 s) and gravity, reproduces the simulation's joint moments.
+    let sim_m = csv(&read(&d, "lift-out/joint_moments.csv"));
+    for (args, tol_all, tol_interior, what) in [
+        (vec![], 3.0, 3.0, "filtered at 6 Hz"),
+        (vec!["--no-filter"], 2.5, 0.8, "raw differences"),
+    ] {
+        let mut cmd = vec![
+            "inverse",
+            "--motion",
+            "lift-out/trajectory.mot",
+            "--loads-from",
+            "lift",
+            "-o",
+            "inv.csv",
+        ];
+        cmd.extend(args);
+        let r = soma_in(&d, &cmd);
+        assert!(r.starts_with("exit: 0"), "{r}");
+        let inv = csv(&read(&d, "inv.csv"));
+        let n = inv.0.len();
+        assert_eq!(inv.0[..], sim_m.0[..n], "the same columns as joint_moments.csv");
+        assert_eq!(inv.1.len(), 301);
+        let (mut all, mut interior, mut peak) = (0.0f64, 0.0f64, 0.0f64);
+        for (i, (s, v)) in sim_m.1.iter().zip(&inv.1).enumerate() {
+            assert!((s[0] - v[0]).abs() < 1e-9);
+            for j in 4..n {
+                let e = (s[j] - v[j]).abs();
+                all = all.max(e);
+                if i >= 20 {
+                    interior = interior.max(e);
+                }
+                peak = peak.max(s[j].abs());
+            }
+        }
+        // Measured: filtered 2.51 N m everywhere (1.9 % of the 133.4 N m peak: the 6 Hz
+        // filter rounds the acceleration at the driver splines' knots); raw differences
+        // 2.07 N m at the first sample (one-sided difference), 0.54 N m from 0.2 s on.
+        assert!(all < tol_all && interior < tol_interior, "{what}: {all} {interior} of {peak}");
+    }
+}
+
+macro_rules! golden {
+    ($name:ident, $($arg:expr),*) => {
+        #[test]
+        fn $name() {
+            let d = scratch(stringify!($name));
+            insta::assert_snapshot!(soma_in(&d, &[$($arg),*]));
+        }
+    };
+}
+
+golden!(import_soma_mot, "import", "elbow.mot");
+golden!(import_gait2392_simm_header, "import", "gait2392.mot");
+golden!(import_cmu_bvh, "import", "cmu-like.bvh", "--scale", "0.056444");
+golden!(import_c3d_markers, "import", "pc_int.c3d");
+golden!(inverse_motion_elbow, "inverse", "--motion", "elbow.mot", "-o", "m.csv");
+golden!(
+    inverse_motion_elbow_json,
+    "inverse",
+    "--motion",
+    "elbow.mot",
+    "--cutoff",
+    "4",
+    "--format",
+    "json"
+);
+
+#[test]
+fn import_writes_files_atomically() {
+    let d = scratch("writes");
+    let r = soma_in(&d, &["import", "pc_int.c3d", "-o", "m.trc"]);
+    assert!(r.starts_with("exit: 0"), "{r}");
+    let trc = read(&d, "m.trc");
+    assert!(trc.starts_with("PathFileType\t4\t(X/Y/Z)\tm.trc\n"));
+    let r = soma_in(&d, &["import", "pc_int.c3d", "-o", "m.csv"]);
+    assert!(r.starts_with("exit: 0"), "{r}");
+    assert_eq!(read(&d, "m.csv").lines().count(), 90);
+    // BVH to a soma .mot, which imports again to the same ranges.
+    let r1 = soma_in(&d, &["import", "cmu-like.bvh", "--scale", "0.056444", "-o", "c.mot"]);
+    assert!(r1.starts_with("exit: 0"), "{r1}");
+    let r2 = soma_in(&d, &["import", "c.mot"]);
+    let ranges = |s: &str| -> String {
+        s.lines()
+            .skip_while(|l| !l.starts_with("range"))
+            .take(18)
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert_eq!(ranges(&r1), ranges(&r2));
+    // A failed write leaves nothing behind.
+    let r = soma_in(&d, &["inverse", "--motion", "elbow.mot", "-o", "no/such/dir/m.csv"]);
+    assert!(r.starts_with("exit: 1") && r.contains("does not exist"), "{r}");
+    let r = soma_in(&d, &["import", "pc_int.c3d", "-o", "m.txt"]);
+    assert!(r.starts_with("exit: 1") && r.contains(".csv or .trc"), "{r}");
+    let stray: Vec<String> = std::fs::read_dir(&d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains("soma-tmp"))
+        .collect();
+    assert!(stray.is_empty(), "{stray:?}");
+}
+
+/// A bad variant of a fixture: `name` written from `from` with `old` replaced by `new`, then
+/// `args` run on it.
+fn bad(test: &str, from: &str, old: &str, new: &str, name: &str, args: &[&str]) -> String {
+    let d = scratch(test);
+    let text = read(&d, from);
+    assert!(text.contains(old), "{old:?} not in {from}");
+    write(&d, name, &text.replacen(old, new, 1));
+    soma_in(&d, args)
+}
+
+macro_rules! bad_golden {
+    ($name:ident, $from:expr, $old:expr, $new:expr, $file:expr, $($arg:expr),*) => {
+        #[test]
+        fn $name() {
+            insta::assert_snapshot!(bad(stringify!($name), $from, $old, $new, $file, &[$($arg),*]));
+        }
+    };
+}
+
+// .mot: truncated, wrong counts, NaN, time going back, bad header, unknown columns.
+bad_golden!(err_mot_truncated_row, "elbow.mot", "\n0.600000000\t", "\n0.600000000", "t.mot", "import", "t.mot");
+bad_golden!(err_mot_fewer_rows_than_header, "elbow.mot", "nRows=61", "nRows=62", "t.mot", "inverse", "--motion", "t.mot");
+bad_golden!(err_mot_nan, "elbow.mot", "0.100000000\t0.000000000e+00", "0.100000000\tNaN", "t.mot", "inverse", "--motion", "t.mot");
+bad_golden!(err_mot_time_goes_back, "elbow.mot", "0.200000000\t", "0.180000000\t", "t.mot", "import", "t.mot");
+bad_golden!(err_mot_no_endheader, "elbow.mot", "endheader\n", "", "t.mot", "import", "t.mot");
+bad_golden!(err_mot_bad_in_degrees, "elbow.mot", "inDegrees=yes", "inDegrees=maybe", "t.mot", "import", "t.mot");
+bad_golden!(err_mot_unknown_columns, "gait2392.mot", "pelvis_tilt", "pelvis_tlt", "t.mot", "import", "t.mot");
+bad_golden!(err_mot_missing_opensim_column, "gait2392.mot", "knee_angle_r", "knee_r", "t.mot", "import", "t.mot");
+// BVH: channel counts, truncation, NaN, unknown channel, bad frame time.
+bad_golden!(err_bvh_wrong_channel_count, "cmu-like.bvh", "CHANNELS 3 Zrotation Yrotation Xrotation", "CHANNELS 2 Zrotation Yrotation", "t.bvh", "import", "t.bvh");
+bad_golden!(err_bvh_frames_short, "cmu-like.bvh", "Frames: 3", "Frames: 4", "t.bvh", "import", "t.bvh");
+bad_golden!(err_bvh_nan, "cmu-like.bvh", "0.1 17.7 0.3", "0.1 nan 0.3", "t.bvh", "inverse", "--motion", "t.bvh");
+bad_golden!(err_bvh_unknown_channel, "cmu-like.bvh", "Xposition Yposition", "Xposition Wposition", "t.bvh", "import", "t.bvh");
+bad_golden!(err_bvh_frame_time, "cmu-like.bvh", "Frame Time: 0.008333", "Frame Time: 0", "t.bvh", "import", "t.bvh");
+bad_golden!(err_bvh_not_cmu, "cmu-like.bvh", "JOINT Spine1", "JOINT Chest", "t.bvh", "import", "t.bvh");
+bad_golden!(err_c3d_garbage, "elbow.mot", "elbow", "elbow", "x.c3d", "import", "x.c3d");
+// Mapping files.
+bad_golden!(err_mapping_unknown_joint, "gait2392.mot", "walk_ik.mot", "walk_ik.mot", "t.mot", "import", "t.mot", "--mapping", "map-unknown-joint.toml");
+bad_golden!(err_inverse_cutoff_above_nyquist, "elbow.mot", "elbow", "elbow", "t.mot", "inverse", "--motion", "t.mot", "--cutoff", "45");
+
+golden!(err_inverse_needs_state_or_motion, "inverse");
+golden!(err_inverse_state_and_motion, "inverse", "--state", "s.json", "--motion", "elbow.mot");
+golden!(err_inverse_unknown_format, "inverse", "--motion", "gait2392.txt");
+golden!(err_inverse_bad_scale, "inverse", "--motion", "cmu-like.bvh", "--scale", "-1");
+golden!(err_inverse_bad_axes, "inverse", "--motion", "cmu-like.bvh", "--bvh-up", "y", "--bvh-forward", "-y");
+golden!(err_inverse_cutoff_and_no_filter, "inverse", "--motion", "elbow.mot", "--cutoff", "5", "--no-filter");
+golden!(err_inverse_missing_file, "inverse", "--motion", "nope.mot");
