@@ -38,7 +38,7 @@ pub struct MotionArgs {
     #[arg(long)]
     pub mapping: Option<String>,
     /// BVH: metres per file length unit (0.01 for cm, 0.0254 for inches).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub scale: f64,
     /// BVH: the file's up axis (x, y, z, -x, -y, -z).
     #[arg(long = "bvh-up", default_value = "y", allow_hyphen_values = true)]
@@ -287,7 +287,7 @@ pub fn import(
         m.time_s[0],
         m.time_s[n - 1]
     );
-    let first = m.frames[0].p_OO1_0;
+    let first = m.frames[0].p_OO1_0.map(|v| if v.abs() < 5e-9 { 0.0 } else { v });
     let _ = writeln!(
         s,
         "root:    ({:.4}, {:.4}, {:.4}) m at the start",
@@ -310,11 +310,9 @@ pub fn import(
             let (lo, hi) = qs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), q| {
                 (l.min(q[col]), h.max(q[col]))
             });
-            parts.push(format!(
-                "{name} {:>8.2} ..{:>8.2}",
-                lo.to_degrees(),
-                hi.to_degrees()
-            ));
+            // Rounding noise (e.g. -1e-17) is shown as 0, not -0.00.
+            let deg = |v: f64| if v.abs() < 5e-9 { 0.0 } else { v.to_degrees() };
+            parts.push(format!("{name} {:>8.2} ..{:>8.2}", deg(lo), deg(hi)));
         }
         let _ = writeln!(s, "  {:<16} {}", b.joint, parts.join("  "));
     }

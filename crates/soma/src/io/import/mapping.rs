@@ -381,7 +381,7 @@ impl CoordinateMapping {
             };
             for (i, r) in root.iter().enumerate() {
                 if let Some((j, s)) = r {
-                    c.p_OO1_0[i] = s * row[*j];
+                    c.p_OO1_0[i] = s * row[*j] + 0.0; // no -0
                 }
             }
             if root.iter().all(Option::is_none) {
