@@ -5,10 +5,10 @@
 use crate::export::write_atomically;
 use crate::{CliError, Format};
 use serde_json::json;
+use soma::inverse_motion::{inverse_dynamics_of_motion, InverseSettings, DEFAULT_CUTOFF_HZ};
 use soma::io::import::bvh::BvhAxes;
 use soma::io::import::c3d::load_c3d;
 use soma::io::import::{load_motion, ImportOptions, MotionFormat};
-use soma::inverse_motion::{inverse_dynamics_of_motion, InverseSettings, DEFAULT_CUTOFF_HZ};
 use soma::model::Model;
 use soma::motion::Motion;
 use soma::simulate::load_scenario;
@@ -156,7 +156,11 @@ pub fn inverse_motion(
         return Ok(serde_json::to_string_pretty(&v).unwrap_or_default() + "\n");
     }
     let mut s = String::new();
-    let _ = writeln!(s, "Inverse dynamics of {} over the motion {file}", model.name());
+    let _ = writeln!(
+        s,
+        "Inverse dynamics of {} over the motion {file}",
+        model.name()
+    );
     let _ = writeln!(s, "source:   {}", motion.source);
     let _ = writeln!(
         s,
@@ -172,7 +176,9 @@ pub fn inverse_motion(
         settings.gravity.y,
         settings.gravity.z,
         settings.loads.len(),
-        loads_from.map(|l| format!(" from scenario {l}")).unwrap_or_default()
+        loads_from
+            .map(|l| format!(" from scenario {l}"))
+            .unwrap_or_default()
     );
     let _ = writeln!(
         s,
@@ -187,7 +193,10 @@ pub fn inverse_motion(
         "\nroot residual force (N):  peak {:.4} at t = {:.6} s",
         peaks[0].0, peaks[0].1
     );
-    let _ = writeln!(s, "peak |moment| per joint (N m; the pelvis joint: the root residual moment):");
+    let _ = writeln!(
+        s,
+        "peak |moment| per joint (N m; the pelvis joint: the root residual moment):"
+    );
     for b in model.bodies() {
         let (p, t) = peaks[b.number];
         let _ = writeln!(
@@ -262,7 +271,12 @@ pub fn import(
         if let Some(o) = output {
             let lower = o.to_ascii_lowercase();
             let text = if lower.ends_with(".trc") {
-                m.to_trc(Path::new(o).file_name().and_then(|f| f.to_str()).unwrap_or(o))
+                m.to_trc(
+                    Path::new(o)
+                        .file_name()
+                        .and_then(|f| f.to_str())
+                        .unwrap_or(o),
+                )
             } else if lower.ends_with(".csv") {
                 m.to_csv()
             } else {
@@ -287,13 +301,18 @@ pub fn import(
         m.time_s[0],
         m.time_s[n - 1]
     );
-    let first = m.frames[0].p_OO1_0.map(|v| if v.abs() < 5e-9 { 0.0 } else { v });
+    let first = m.frames[0]
+        .p_OO1_0
+        .map(|v| if v.abs() < 5e-9 { 0.0 } else { v });
     let _ = writeln!(
         s,
         "root:    ({:.4}, {:.4}, {:.4}) m at the start",
         first.x, first.y, first.z
     );
-    let _ = writeln!(s, "range of each joint's Bryant angles over the motion (deg):");
+    let _ = writeln!(
+        s,
+        "range of each joint's Bryant angles over the motion (deg):"
+    );
     let qs: Vec<Vec<f64>> = m
         .frames
         .iter()
@@ -307,9 +326,11 @@ pub fn import(
         let mut parts = Vec::new();
         for (a, name) in ["alpha", "beta", "gamma"].iter().enumerate() {
             let col = 3 * b.number + a;
-            let (lo, hi) = qs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), q| {
-                (l.min(q[col]), h.max(q[col]))
-            });
+            let (lo, hi) = qs
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), q| {
+                    (l.min(q[col]), h.max(q[col]))
+                });
             // Rounding noise (e.g. -1e-17) is shown as 0, not -0.00.
             let deg = |v: f64| if v.abs() < 5e-9 { 0.0 } else { v.to_degrees() };
             parts.push(format!("{name} {:>8.2} ..{:>8.2}", deg(lo), deg(hi)));

@@ -109,7 +109,11 @@ fn lift_round_trip_through_import_and_inverse_dynamics() {
         assert!(r.starts_with("exit: 0"), "{r}");
         let inv = csv(&read(&d, "inv.csv"));
         let n = inv.0.len();
-        assert_eq!(inv.0[..], sim_m.0[..n], "the same columns as joint_moments.csv");
+        assert_eq!(
+            inv.0[..],
+            sim_m.0[..n],
+            "the same columns as joint_moments.csv"
+        );
         assert_eq!(inv.1.len(), 301);
         let (mut all, mut interior, mut peak) = (0.0f64, 0.0f64, 0.0f64);
         for (i, (s, v)) in sim_m.1.iter().zip(&inv.1).enumerate() {
@@ -126,7 +130,10 @@ fn lift_round_trip_through_import_and_inverse_dynamics() {
         // Measured: filtered 2.51 N m everywhere (1.9 % of the 133.4 N m peak: the 6 Hz
         // filter rounds the acceleration at the driver splines' knots); raw differences
         // 2.07 N m at the first sample (one-sided difference), 0.54 N m from 0.2 s on.
-        assert!(all < tol_all && interior < tol_interior, "{what}: {all} {interior} of {peak}");
+        assert!(
+            all < tol_all && interior < tol_interior,
+            "{what}: {all} {interior} of {peak}"
+        );
     }
 }
 
@@ -142,9 +149,22 @@ macro_rules! golden {
 
 golden!(import_soma_mot, "import", "elbow.mot");
 golden!(import_gait2392_simm_header, "import", "gait2392.mot");
-golden!(import_cmu_bvh, "import", "cmu-like.bvh", "--scale", "0.056444");
+golden!(
+    import_cmu_bvh,
+    "import",
+    "cmu-like.bvh",
+    "--scale",
+    "0.056444"
+);
 golden!(import_c3d_markers, "import", "pc_int.c3d");
-golden!(inverse_motion_elbow, "inverse", "--motion", "elbow.mot", "-o", "m.csv");
+golden!(
+    inverse_motion_elbow,
+    "inverse",
+    "--motion",
+    "elbow.mot",
+    "-o",
+    "m.csv"
+);
 golden!(
     inverse_motion_elbow_json,
     "inverse",
@@ -167,7 +187,17 @@ fn import_writes_files_atomically() {
     assert!(r.starts_with("exit: 0"), "{r}");
     assert_eq!(read(&d, "m.csv").lines().count(), 90);
     // BVH to a soma .mot, which imports again to the same ranges.
-    let r1 = soma_in(&d, &["import", "cmu-like.bvh", "--scale", "0.056444", "-o", "c.mot"]);
+    let r1 = soma_in(
+        &d,
+        &[
+            "import",
+            "cmu-like.bvh",
+            "--scale",
+            "0.056444",
+            "-o",
+            "c.mot",
+        ],
+    );
     assert!(r1.starts_with("exit: 0"), "{r1}");
     let r2 = soma_in(&d, &["import", "c.mot"]);
     let ranges = |s: &str| -> String {
@@ -179,10 +209,25 @@ fn import_writes_files_atomically() {
     };
     assert_eq!(ranges(&r1), ranges(&r2));
     // A failed write leaves nothing behind.
-    let r = soma_in(&d, &["inverse", "--motion", "elbow.mot", "-o", "no/such/dir/m.csv"]);
-    assert!(r.starts_with("exit: 1") && r.contains("does not exist"), "{r}");
+    let r = soma_in(
+        &d,
+        &[
+            "inverse",
+            "--motion",
+            "elbow.mot",
+            "-o",
+            "no/such/dir/m.csv",
+        ],
+    );
+    assert!(
+        r.starts_with("exit: 1") && r.contains("does not exist"),
+        "{r}"
+    );
     let r = soma_in(&d, &["import", "pc_int.c3d", "-o", "m.txt"]);
-    assert!(r.starts_with("exit: 1") && r.contains(".csv or .trc"), "{r}");
+    assert!(
+        r.starts_with("exit: 1") && r.contains(".csv or .trc"),
+        "{r}"
+    );
     let stray: Vec<String> = std::fs::read_dir(&d)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
@@ -211,30 +256,210 @@ macro_rules! bad_golden {
 }
 
 // .mot: truncated, wrong counts, NaN, time going back, bad header, unknown columns.
-bad_golden!(err_mot_truncated_row, "elbow.mot", "\n0.600000000\t", "\n0.600000000", "t.mot", "import", "t.mot");
-bad_golden!(err_mot_fewer_rows_than_header, "elbow.mot", "nRows=61", "nRows=62", "t.mot", "inverse", "--motion", "t.mot");
-bad_golden!(err_mot_nan, "elbow.mot", "0.100000000\t0.000000000e+00", "0.100000000\tNaN", "t.mot", "inverse", "--motion", "t.mot");
-bad_golden!(err_mot_time_goes_back, "elbow.mot", "0.200000000\t", "0.180000000\t", "t.mot", "import", "t.mot");
-bad_golden!(err_mot_no_endheader, "elbow.mot", "endheader\n", "", "t.mot", "import", "t.mot");
-bad_golden!(err_mot_bad_in_degrees, "elbow.mot", "inDegrees=yes", "inDegrees=maybe", "t.mot", "import", "t.mot");
-bad_golden!(err_mot_unknown_columns, "gait2392.mot", "pelvis_tilt", "pelvis_tlt", "t.mot", "import", "t.mot");
-bad_golden!(err_mot_missing_opensim_column, "gait2392.mot", "knee_angle_r", "knee_r", "t.mot", "import", "t.mot");
+bad_golden!(
+    err_mot_truncated_row,
+    "elbow.mot",
+    "\n0.600000000\t",
+    "\n0.600000000",
+    "t.mot",
+    "import",
+    "t.mot"
+);
+bad_golden!(
+    err_mot_fewer_rows_than_header,
+    "elbow.mot",
+    "nRows=61",
+    "nRows=62",
+    "t.mot",
+    "inverse",
+    "--motion",
+    "t.mot"
+);
+bad_golden!(
+    err_mot_nan,
+    "elbow.mot",
+    "0.100000000\t0.000000000e+00",
+    "0.100000000\tNaN",
+    "t.mot",
+    "inverse",
+    "--motion",
+    "t.mot"
+);
+bad_golden!(
+    err_mot_time_goes_back,
+    "elbow.mot",
+    "0.200000000\t",
+    "0.180000000\t",
+    "t.mot",
+    "import",
+    "t.mot"
+);
+bad_golden!(
+    err_mot_no_endheader,
+    "elbow.mot",
+    "endheader\n",
+    "",
+    "t.mot",
+    "import",
+    "t.mot"
+);
+bad_golden!(
+    err_mot_bad_in_degrees,
+    "elbow.mot",
+    "inDegrees=yes",
+    "inDegrees=maybe",
+    "t.mot",
+    "import",
+    "t.mot"
+);
+bad_golden!(
+    err_mot_unknown_columns,
+    "gait2392.mot",
+    "pelvis_tilt",
+    "pelvis_tlt",
+    "t.mot",
+    "import",
+    "t.mot"
+);
+bad_golden!(
+    err_mot_missing_opensim_column,
+    "gait2392.mot",
+    "knee_angle_r",
+    "knee_r",
+    "t.mot",
+    "import",
+    "t.mot"
+);
 // BVH: channel counts, truncation, NaN, unknown channel, bad frame time.
-bad_golden!(err_bvh_wrong_channel_count, "cmu-like.bvh", "CHANNELS 3 Zrotation Yrotation Xrotation", "CHANNELS 2 Zrotation Yrotation", "t.bvh", "import", "t.bvh");
-bad_golden!(err_bvh_frames_short, "cmu-like.bvh", "Frames: 3", "Frames: 4", "t.bvh", "import", "t.bvh");
-bad_golden!(err_bvh_nan, "cmu-like.bvh", "0.1 17.7 0.3", "0.1 nan 0.3", "t.bvh", "inverse", "--motion", "t.bvh");
-bad_golden!(err_bvh_unknown_channel, "cmu-like.bvh", "Xposition Yposition", "Xposition Wposition", "t.bvh", "import", "t.bvh");
-bad_golden!(err_bvh_frame_time, "cmu-like.bvh", "Frame Time: 0.008333", "Frame Time: 0", "t.bvh", "import", "t.bvh");
-bad_golden!(err_bvh_not_cmu, "cmu-like.bvh", "JOINT Spine1", "JOINT Chest", "t.bvh", "import", "t.bvh");
-bad_golden!(err_c3d_garbage, "elbow.mot", "elbow", "elbow", "x.c3d", "import", "x.c3d");
+bad_golden!(
+    err_bvh_wrong_channel_count,
+    "cmu-like.bvh",
+    "CHANNELS 3 Zrotation Yrotation Xrotation",
+    "CHANNELS 2 Zrotation Yrotation",
+    "t.bvh",
+    "import",
+    "t.bvh"
+);
+bad_golden!(
+    err_bvh_frames_short,
+    "cmu-like.bvh",
+    "Frames: 3",
+    "Frames: 4",
+    "t.bvh",
+    "import",
+    "t.bvh"
+);
+bad_golden!(
+    err_bvh_nan,
+    "cmu-like.bvh",
+    "0.1 17.7 0.3",
+    "0.1 nan 0.3",
+    "t.bvh",
+    "inverse",
+    "--motion",
+    "t.bvh"
+);
+bad_golden!(
+    err_bvh_unknown_channel,
+    "cmu-like.bvh",
+    "Xposition Yposition",
+    "Xposition Wposition",
+    "t.bvh",
+    "import",
+    "t.bvh"
+);
+bad_golden!(
+    err_bvh_frame_time,
+    "cmu-like.bvh",
+    "Frame Time: 0.008333",
+    "Frame Time: 0",
+    "t.bvh",
+    "import",
+    "t.bvh"
+);
+bad_golden!(
+    err_bvh_not_cmu,
+    "cmu-like.bvh",
+    "JOINT Spine1",
+    "JOINT Chest",
+    "t.bvh",
+    "import",
+    "t.bvh"
+);
+bad_golden!(
+    err_c3d_garbage,
+    "elbow.mot",
+    "elbow",
+    "elbow",
+    "x.c3d",
+    "import",
+    "x.c3d"
+);
 // Mapping files.
-bad_golden!(err_mapping_unknown_joint, "gait2392.mot", "walk_ik.mot", "walk_ik.mot", "t.mot", "import", "t.mot", "--mapping", "map-unknown-joint.toml");
-bad_golden!(err_inverse_cutoff_above_nyquist, "elbow.mot", "elbow", "elbow", "t.mot", "inverse", "--motion", "t.mot", "--cutoff", "45");
+bad_golden!(
+    err_mapping_unknown_joint,
+    "gait2392.mot",
+    "walk_ik.mot",
+    "walk_ik.mot",
+    "t.mot",
+    "import",
+    "t.mot",
+    "--mapping",
+    "map-unknown-joint.toml"
+);
+bad_golden!(
+    err_inverse_cutoff_above_nyquist,
+    "elbow.mot",
+    "elbow",
+    "elbow",
+    "t.mot",
+    "inverse",
+    "--motion",
+    "t.mot",
+    "--cutoff",
+    "45"
+);
 
 golden!(err_inverse_needs_state_or_motion, "inverse");
-golden!(err_inverse_state_and_motion, "inverse", "--state", "s.json", "--motion", "elbow.mot");
-golden!(err_inverse_unknown_format, "inverse", "--motion", "gait2392.txt");
-golden!(err_inverse_bad_scale, "inverse", "--motion", "cmu-like.bvh", "--scale", "-1");
-golden!(err_inverse_bad_axes, "inverse", "--motion", "cmu-like.bvh", "--bvh-up", "y", "--bvh-forward", "-y");
-golden!(err_inverse_cutoff_and_no_filter, "inverse", "--motion", "elbow.mot", "--cutoff", "5", "--no-filter");
+golden!(
+    err_inverse_state_and_motion,
+    "inverse",
+    "--state",
+    "s.json",
+    "--motion",
+    "elbow.mot"
+);
+golden!(
+    err_inverse_unknown_format,
+    "inverse",
+    "--motion",
+    "gait2392.txt"
+);
+golden!(
+    err_inverse_bad_scale,
+    "inverse",
+    "--motion",
+    "cmu-like.bvh",
+    "--scale",
+    "-1"
+);
+golden!(
+    err_inverse_bad_axes,
+    "inverse",
+    "--motion",
+    "cmu-like.bvh",
+    "--bvh-up",
+    "y",
+    "--bvh-forward",
+    "-y"
+);
+golden!(
+    err_inverse_cutoff_and_no_filter,
+    "inverse",
+    "--motion",
+    "elbow.mot",
+    "--cutoff",
+    "5",
+    "--no-filter"
+);
 golden!(err_inverse_missing_file, "inverse", "--motion", "nope.mot");

@@ -237,7 +237,11 @@ impl InverseMotion {
     /// `joint_moments.csv`.
     pub fn moments_csv(&self, model: &Model) -> String {
         let names = crate::simulate::output::moment_names(
-            &model.bodies().iter().map(|b| b.joint.clone()).collect::<Vec<_>>(),
+            &model
+                .bodies()
+                .iter()
+                .map(|b| b.joint.clone())
+                .collect::<Vec<_>>(),
         );
         let mut s = String::from("time_s");
         for n in &names {
@@ -339,7 +343,8 @@ mod tests {
         let (ev, ea) = errors(&raw, amp, f);
         // Central differences: relative error (ωh)²/6 = 6.6e-4 for β̇, (ωh)²/12 for β̈.
         assert!(ev < 7e-4 && ea < 4e-4, "raw: {ev:e} {ea:e}");
-        let filtered = inverse_dynamics_of_motion(&m, &motion, &InverseSettings::default()).unwrap();
+        let filtered =
+            inverse_dynamics_of_motion(&m, &motion, &InverseSettings::default()).unwrap();
         let (fv, fa) = errors(&filtered, amp, f);
         // 1 Hz is far below the 6 Hz cut-off: the 4th-order filter passes it within 0.1 %.
         assert!(fv < 2e-3 && fa < 2e-3, "filtered: {fv:e} {fa:e}");
@@ -359,7 +364,10 @@ mod tests {
             worst = worst.max((tau[16] - filtered.tau[i][16]).abs());
             peak = peak.max(tau[16].abs());
         }
-        assert!(worst < 3e-3 * peak, "elbow moment error {worst} of {peak} N m");
+        assert!(
+            worst < 3e-3 * peak,
+            "elbow moment error {worst} of {peak} N m"
+        );
     }
 
     #[test]

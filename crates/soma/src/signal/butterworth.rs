@@ -85,7 +85,9 @@ pub fn butterworth_zero_lag(
     if n < 3 {
         return Err(FilterError::TooShort(n));
     }
-    let pad = ((3.0 * sample_hz / cutoff_hz).ceil() as usize).max(9).min(n - 1);
+    let pad = ((3.0 * sample_hz / cutoff_hz).ceil() as usize)
+        .max(9)
+        .min(n - 1);
     let mut ext = Vec::with_capacity(n + 2 * pad);
     ext.extend((1..=pad).rev().map(|k| 2.0 * x[0] - x[k]));
     ext.extend_from_slice(x);
@@ -118,7 +120,10 @@ mod tests {
     fn minus_3_db_at_the_cutoff_and_no_lag() {
         let (fs, fc) = (100.0, 6.0);
         let g = gain(fc, fs, fc);
-        assert!((g - std::f64::consts::FRAC_1_SQRT_2).abs() < 0.01, "gain at fc {g}");
+        assert!(
+            (g - std::f64::consts::FRAC_1_SQRT_2).abs() < 0.01,
+            "gain at fc {g}"
+        );
         assert!(gain(1.0, fs, fc) > 0.99);
         assert!(gain(20.0, fs, fc) < 0.02);
         // Zero lag: a 1 Hz sinusoid comes out in phase (peak at the same sample).

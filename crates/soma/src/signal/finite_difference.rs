@@ -59,7 +59,11 @@ mod tests {
         let x: Vec<f64> = t.iter().map(|s| 2.0 - 3.0 * s + 5.0 * s * s).collect();
         let (v, a) = derivatives(&t, &x);
         for i in 0..t.len() {
-            assert!((v[i] - (-3.0 + 10.0 * t[i])).abs() < 1e-12, "v[{i}] {}", v[i]);
+            assert!(
+                (v[i] - (-3.0 + 10.0 * t[i])).abs() < 1e-12,
+                "v[{i}] {}",
+                v[i]
+            );
             assert!((a[i] - 10.0).abs() < 1e-9, "a[{i}] {}", a[i]);
         }
     }
@@ -71,7 +75,9 @@ mod tests {
             let t: Vec<f64> = (0..=(1.0 / h) as usize).map(|i| i as f64 * h).collect();
             let x: Vec<f64> = t.iter().map(|s| s.sin()).collect();
             let (v, _) = derivatives(&t, &x);
-            (1..t.len() - 1).map(|i| (v[i] - t[i].cos()).abs()).fold(0.0, f64::max)
+            (1..t.len() - 1)
+                .map(|i| (v[i] - t[i].cos()).abs())
+                .fold(0.0, f64::max)
         };
         let r = err(0.02) / err(0.01);
         assert!((r - 4.0).abs() < 0.1, "ratio {r}");

@@ -96,8 +96,14 @@ pub struct BvhAxes {
 impl Default for BvhAxes {
     fn default() -> Self {
         BvhAxes {
-            up: SignedAxis { axis: Axis::Y, sign: 1.0 },
-            forward: SignedAxis { axis: Axis::Z, sign: 1.0 },
+            up: SignedAxis {
+                axis: Axis::Y,
+                sign: 1.0,
+            },
+            forward: SignedAxis {
+                axis: Axis::Z,
+                sign: 1.0,
+            },
         }
     }
 }
@@ -176,7 +182,11 @@ impl<'a> Tokens<'a> {
         if t.eq_ignore_ascii_case(word) {
             Ok(l)
         } else {
-            Err(ImportError::at(self.file, l, format!("expected `{word}`, found `{t}`")))
+            Err(ImportError::at(
+                self.file,
+                l,
+                format!("expected `{word}`, found `{t}`"),
+            ))
         }
     }
 
@@ -222,7 +232,11 @@ fn parse_joint(
     let cl = t.expect("CHANNELS")?;
     let (nt, nl) = t.next("the channel count")?;
     let n: usize = nt.parse().map_err(|_| {
-        ImportError::at(t.file, nl, format!("CHANNELS of {name}: `{nt}` is not a count"))
+        ImportError::at(
+            t.file,
+            nl,
+            format!("CHANNELS of {name}: `{nt}` is not a count"),
+        )
     })?;
     if n > 6 {
         return Err(ImportError::at(
@@ -438,10 +452,11 @@ pub fn parse_bvh(text: &str, file: &str) -> Result<Bvh, ImportError> {
 impl Bvh {
     /// The index of a joint by name (exact, then case-insensitive).
     pub fn joint(&self, name: &str) -> Option<usize> {
-        self.joints
-            .iter()
-            .position(|j| j.name == name)
-            .or_else(|| self.joints.iter().position(|j| j.name.eq_ignore_ascii_case(name)))
+        self.joints.iter().position(|j| j.name == name).or_else(|| {
+            self.joints
+                .iter()
+                .position(|j| j.name.eq_ignore_ascii_case(name))
+        })
     }
 
     /// The local rotation (file axes) and translation (file units) of joint `j` in frame `f`.

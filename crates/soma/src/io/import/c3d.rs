@@ -40,7 +40,7 @@ fn unit_scale(units: &str) -> Option<f64> {
 
 /// Read the markers of a C3D file from its bytes (`file` names it in messages).
 pub fn parse_c3d(bytes: &[u8], file: &str) -> Result<Markers, ImportError> {
-    let parsed = std::panic::catch_unwind(|| c3dio::C3d::from_bytes(bytes));
+    let parsed = std::panic::catch_unwind(|| c3dio::C3d::from_bytes(bytes).map_err(Box::new));
     let c3d = match parsed {
         Ok(Ok(c)) => c,
         Ok(Err(e)) => {

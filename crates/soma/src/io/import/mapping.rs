@@ -33,7 +33,8 @@ use serde::Deserialize;
 use toml::Spanned;
 
 /// The default mapping for OpenSim's full-body coordinate names.
-pub const OPENSIM_FULL_BODY: &str = include_str!("../../../../../data/mappings/opensim-full-body.toml");
+pub const OPENSIM_FULL_BODY: &str =
+    include_str!("../../../../../data/mappings/opensim-full-body.toml");
 
 /// An axis of soma's frames with a sign: a rotation by θ about `-y` is one by −θ about `y`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -227,7 +228,12 @@ impl CoordinateMapping {
     /// `root_tx root_ty root_tz` in OpenSim's axes (soma's (x, y, z) = (tx, −tz, ty)), then
     /// `<joint>_alpha`, `_beta`, `_gamma` (Bryant angles, S_JK = Rx(α) Ry(β) Rz(γ)).
     pub fn soma(model: &Model) -> CoordinateMapping {
-        let ax = |s| SignedAxis::parse(s).unwrap_or(SignedAxis { axis: Axis::X, sign: 1.0 });
+        let ax = |s| {
+            SignedAxis::parse(s).unwrap_or(SignedAxis {
+                axis: Axis::X,
+                sign: 1.0,
+            })
+        };
         CoordinateMapping {
             source: "default: soma's own coordinates".into(),
             description: "soma's Bryant angles per joint and the root position".into(),
@@ -269,7 +275,8 @@ impl CoordinateMapping {
                 root_line: None,
                 joints: vec![],
             });
-        m.source = "default: OpenSim full-body coordinates (data/mappings/opensim-full-body.toml)".into();
+        m.source =
+            "default: OpenSim full-body coordinates (data/mappings/opensim-full-body.toml)".into();
         for j in &mut m.joints {
             j.line = None;
         }
@@ -287,7 +294,13 @@ impl CoordinateMapping {
         if table.column("pelvis_tilt").is_some() {
             return Ok(CoordinateMapping::opensim_full_body());
         }
-        let shown: Vec<&str> = table.labels.iter().skip(1).take(6).map(String::as_str).collect();
+        let shown: Vec<&str> = table
+            .labels
+            .iter()
+            .skip(1)
+            .take(6)
+            .map(String::as_str)
+            .collect();
         Err(ImportError::at(
             &table.file,
             table.labels_line,
@@ -306,7 +319,11 @@ impl CoordinateMapping {
             .iter()
             .flatten()
             .map(|(c, _)| c.as_str())
-            .chain(self.joints.iter().flat_map(|j| j.rotations.iter().map(|r| r.column.as_str())))
+            .chain(
+                self.joints
+                    .iter()
+                    .flat_map(|j| j.rotations.iter().map(|r| r.column.as_str())),
+            )
             .collect();
         table
             .labels
@@ -355,24 +372,37 @@ impl CoordinateMapping {
                 )
             })?;
             if joints.iter().any(|(b, _)| *b == body.number - 1) {
-                return Err(here(jm.line, format!("joint `{}` is mapped twice", jm.joint)));
+                return Err(here(
+                    jm.line,
+                    format!("joint `{}` is mapped twice", jm.joint),
+                ));
             }
-            let found: Vec<Option<usize>> =
-                jm.rotations.iter().map(|r| table.column(&r.column)).collect();
+            let found: Vec<Option<usize>> = jm
+                .rotations
+                .iter()
+                .map(|r| table.column(&r.column))
+                .collect();
             if jm.optional && found.iter().all(Option::is_none) {
                 continue;
             }
             let mut steps = Vec::new();
             for (r, f) in jm.rotations.iter().zip(&found) {
                 let j = f.ok_or_else(|| {
-                    here(jm.line, format!("joint {}: {}", jm.joint, missing(&r.column)))
+                    here(
+                        jm.line,
+                        format!("joint {}: {}", jm.joint, missing(&r.column)),
+                    )
                 })?;
                 steps.push((j, r.axis));
             }
             joints.push((body.number - 1, steps));
         }
         let degrees = self.in_degrees.or(table.in_degrees).unwrap_or(true);
-        let to_rad = if degrees { std::f64::consts::PI / 180.0 } else { 1.0 };
+        let to_rad = if degrees {
+            std::f64::consts::PI / 180.0
+        } else {
+            1.0
+        };
         let mut frames = Vec::with_capacity(table.rows.len());
         for row in &table.rows {
             let mut c = Configuration {
@@ -397,9 +427,13 @@ impl CoordinateMapping {
             frames.push(c);
         }
         Ok(Motion {
-            source: format!("{} ({})", table.name.clone().unwrap_or_default(), self.source)
-                .trim()
-                .to_string(),
+            source: format!(
+                "{} ({})",
+                table.name.clone().unwrap_or_default(),
+                self.source
+            )
+            .trim()
+            .to_string(),
             time_s: table.times(),
             frames,
         })

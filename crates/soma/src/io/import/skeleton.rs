@@ -97,7 +97,11 @@ pub fn smallest_rotation(d: &Vector3<f64>, b: &Vector3<f64>) -> Matrix3<f64> {
     match Rotation3::rotation_between(d, b) {
         Some(r) => r.into_inner(),
         None => {
-            let trial = if d.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+            let trial = if d.x.abs() < 0.9 {
+                Vector3::x()
+            } else {
+                Vector3::y()
+            };
             let axis = Unit::new_normalize(d.cross(&trial));
             Rotation3::from_axis_angle(&axis, std::f64::consts::PI).into_inner()
         }
@@ -278,7 +282,10 @@ impl SkeletonMapping {
                     if b_soma.norm() == 0.0 {
                         return Err(here(
                             s.line,
-                            format!("segment {}: the bone from {} has zero length", s.joint, s.bvh),
+                            format!(
+                                "segment {}: the bone from {} has zero length",
+                                s.joint, s.bvh
+                            ),
                         ));
                     }
                     smallest_rotation(&reference_axis(model, b + 1), &b_soma.normalize())
@@ -316,7 +323,9 @@ impl SkeletonMapping {
         }
         Ok(Motion {
             source: format!("{} (BVH; {})", bvh.file, self.source),
-            time_s: (0..bvh.frames.len()).map(|i| i as f64 * bvh.frame_time).collect(),
+            time_s: (0..bvh.frames.len())
+                .map(|i| i as f64 * bvh.frame_time)
+                .collect(),
             frames,
         })
     }

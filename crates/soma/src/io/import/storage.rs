@@ -38,10 +38,11 @@ pub struct Storage {
 impl Storage {
     /// The index of a column by its label (exact match first, then case-insensitive).
     pub fn column(&self, label: &str) -> Option<usize> {
-        self.labels
-            .iter()
-            .position(|l| l == label)
-            .or_else(|| self.labels.iter().position(|l| l.eq_ignore_ascii_case(label)))
+        self.labels.iter().position(|l| l == label).or_else(|| {
+            self.labels
+                .iter()
+                .position(|l| l.eq_ignore_ascii_case(label))
+        })
     }
 
     /// The sample times, s.
@@ -117,15 +118,14 @@ pub fn parse_storage(text: &str, file: &str) -> Result<Storage, ImportError> {
                     n_rows = Some((n, ln));
                 }
             }
-            "range" => {
-                if rest.len() != 2 || rest.iter().any(|w| w.parse::<f64>().is_err()) {
-                    return Err(ImportError::at(
-                        file,
-                        ln,
-                        "header range: needs two numbers, `range START END`",
-                    ));
-                }
+            "range" if rest.len() != 2 || rest.iter().any(|w| w.parse::<f64>().is_err()) => {
+                return Err(ImportError::at(
+                    file,
+                    ln,
+                    "header range: needs two numbers, `range START END`",
+                ));
             }
+            "range" => {}
             _ if i == 0 => name = Some(l.to_string()),
             _ => {}
         }
@@ -154,7 +154,10 @@ pub fn parse_storage(text: &str, file: &str) -> Result<Storage, ImportError> {
             ),
         ));
     }
-    if let Some(d) = labels[1..].iter().position(|l| labels[1..].iter().filter(|m| *m == l).count() > 1) {
+    if let Some(d) = labels[1..]
+        .iter()
+        .position(|l| labels[1..].iter().filter(|m| *m == l).count() > 1)
+    {
         return Err(ImportError::at(
             file,
             labels_line,
@@ -205,7 +208,11 @@ pub fn parse_storage(text: &str, file: &str) -> Result<Storage, ImportError> {
                     return Err(ImportError::at(
                         file,
                         ln,
-                        format!("column {} ({}): `{w}` is not a finite number", j + 1, labels[j]),
+                        format!(
+                            "column {} ({}): `{w}` is not a finite number",
+                            j + 1,
+                            labels[j]
+                        ),
                     ))
                 }
                 Err(_) => {
@@ -248,7 +255,11 @@ pub fn parse_storage(text: &str, file: &str) -> Result<Storage, ImportError> {
                 format!(
                     "{} data rows, but the header (line {ln}) says {n}{}",
                     rows.len(),
-                    if rows.len() < n { " (truncated file?)" } else { "" }
+                    if rows.len() < n {
+                        " (truncated file?)"
+                    } else {
+                        ""
+                    }
                 ),
             ));
         }

@@ -112,16 +112,42 @@ fn in_degrees_no_means_radians() {
 fn opensim_full_body_defaults_have_the_documented_signs() {
     let m = model();
     let cols = [
-        "pelvis_tilt", "pelvis_list", "pelvis_rotation", "pelvis_tx", "pelvis_ty", "pelvis_tz",
-        "hip_flexion_r", "hip_adduction_r", "hip_rotation_r", "knee_angle_r", "ankle_angle_r",
-        "hip_flexion_l", "hip_adduction_l", "hip_rotation_l", "knee_angle_l", "ankle_angle_l",
-        "lumbar_extension", "lumbar_bending", "lumbar_rotation",
-        "arm_flex_r", "arm_add_r", "arm_rot_r", "elbow_flex_r", "pro_sup_r", "subtalar_angle_r", "subtalar_angle_l",
+        "pelvis_tilt",
+        "pelvis_list",
+        "pelvis_rotation",
+        "pelvis_tx",
+        "pelvis_ty",
+        "pelvis_tz",
+        "hip_flexion_r",
+        "hip_adduction_r",
+        "hip_rotation_r",
+        "knee_angle_r",
+        "ankle_angle_r",
+        "hip_flexion_l",
+        "hip_adduction_l",
+        "hip_rotation_l",
+        "knee_angle_l",
+        "ankle_angle_l",
+        "lumbar_extension",
+        "lumbar_bending",
+        "lumbar_rotation",
+        "arm_flex_r",
+        "arm_add_r",
+        "arm_rot_r",
+        "elbow_flex_r",
+        "pro_sup_r",
+        "subtalar_angle_r",
+        "subtalar_angle_l",
         "mtp_angle_r",
     ];
     let row = |vals: &[(&str, f64)]| {
         cols.iter()
-            .map(|c| vals.iter().find(|v| v.0 == *c).map_or(0.0, |v| v.1).to_string())
+            .map(|c| {
+                vals.iter()
+                    .find(|v| v.0 == *c)
+                    .map_or(0.0, |v| v.1)
+                    .to_string()
+            })
             .collect::<Vec<_>>()
             .join("\t")
     };
@@ -153,10 +179,16 @@ fn opensim_full_body_defaults_have_the_documented_signs() {
     let down = -Vector3::z();
     // Right thigh flexed 40 degrees: its axis (down in the reference) swings forward.
     let thigh = d.S_0K[11] * down;
-    assert!((thigh - Vector3::new(40f64.to_radians().sin(), 0.0, -40f64.to_radians().cos())).norm() < 1e-12);
+    assert!(
+        (thigh - Vector3::new(40f64.to_radians().sin(), 0.0, -40f64.to_radians().cos())).norm()
+            < 1e-12
+    );
     // Knee -60 (flexion in gait2392): the shank points 20 degrees backward of down.
     let shank = d.S_0K[12] * down;
-    assert!((shank - Vector3::new(-20f64.to_radians().sin(), 0.0, -20f64.to_radians().cos())).norm() < 1e-12);
+    assert!(
+        (shank - Vector3::new(-20f64.to_radians().sin(), 0.0, -20f64.to_radians().cos())).norm()
+            < 1e-12
+    );
     // Left hip adducted 10 degrees: the left thigh swings toward the right (-y).
     let lthigh = d.S_0K[14] * down;
     assert!(lthigh.y < -0.17 && lthigh.y > -0.18, "{lthigh}");
@@ -180,7 +212,11 @@ fn storage_faults_name_the_line() {
         (ok.replace("endheader\n", ""), 6, "endheader"),
         (ok.replace("0.1\t1\t2", "0.1\t1"), 7, "2 values"),
         (ok.replace("0.1\t1\t2", "0.1\t1\t2\t4"), 7, "4 values"),
-        (ok.replace("0.1\t1\t2", "0.1\tNaN\t2"), 7, "not a finite number"),
+        (
+            ok.replace("0.1\t1\t2", "0.1\tNaN\t2"),
+            7,
+            "not a finite number",
+        ),
         (ok.replace("0.1\t1\t2", "0.1\tx\t2"), 7, "not a number"),
         (ok.replace("0.1\t1\t2", "0\t1\t2"), 7, "increase strictly"),
         (ok.replace("0.1\t1\t2\n", ""), 6, "says 2 (truncated"),
@@ -190,8 +226,16 @@ fn storage_faults_name_the_line() {
         (ok.replace("time\ta", "t\ta"), 5, "starts with `time`"),
         (ok.replace("time\ta\tb", "time\ta\ta"), 5, "twice"),
         ("version=1\nendheader\n".to_string(), 2, "no column labels"),
-        ("version=1\nendheader\ntime\ta\n".to_string(), 3, "no data rows"),
-        ("x.mot\ndatacolumns 2\nrange 0\nendheader\n".to_string(), 3, "range"),
+        (
+            "version=1\nendheader\ntime\ta\n".to_string(),
+            3,
+            "no data rows",
+        ),
+        (
+            "x.mot\ndatacolumns 2\nrange 0\nendheader\n".to_string(),
+            3,
+            "range",
+        ),
     ];
     for (text, line, what) in cases {
         let (l, msg) = err_line(parse_storage(&text, "f.mot"));
@@ -206,29 +250,50 @@ fn storage_faults_name_the_line() {
 #[test]
 fn mapping_faults_name_the_line() {
     let m = model();
-    let table = parse_storage(
-        "endheader\ntime\ttilt\tknee\n0\t1\t2\n",
-        "f.mot",
-    )
-    .unwrap();
+    let table = parse_storage("endheader\ntime\ttilt\tknee\n0\t1\t2\n", "f.mot").unwrap();
     let good = "[root]\nx = \"tilt\"\n\n[[joint]]\njoint = \"right_knee\"\nrotations = [{ column = \"knee\", axis = \"-y\" }]\n";
     let motion = CoordinateMapping::parse(good, "map.toml")
         .unwrap()
         .apply(&m, &table)
         .unwrap();
-    assert!((motion.frames[0].S_JK[12] - Axis::Y.rotation_matrix(-2f64.to_radians())).abs().max() < 1e-15);
+    assert!(
+        (motion.frames[0].S_JK[12] - Axis::Y.rotation_matrix(-2f64.to_radians()))
+            .abs()
+            .max()
+            < 1e-15
+    );
     let cases = [
-        (good.replace("right_knee", "right_knee_x"), 4, "not a joint of model"),
-        (good.replace("column = \"knee\"", "column = \"kne\""), 4, "column `kne` is not in the file"),
+        (
+            good.replace("right_knee", "right_knee_x"),
+            4,
+            "not a joint of model",
+        ),
+        (
+            good.replace("column = \"knee\"", "column = \"kne\""),
+            4,
+            "column `kne` is not in the file",
+        ),
         (good.replace("\"-y\"", "\"w\""), 6, "axis `w`"),
-        (good.replace("x = \"tilt\"", "x = \"tx\""), 1, "root: column `tx`"),
+        (
+            good.replace("x = \"tilt\"", "x = \"tx\""),
+            1,
+            "root: column `tx`",
+        ),
         (good.replace("rotations", "rotation"), 6, "unknown field"),
-        (good.replace("joint = \"right_knee\"", "joint = 3"), 5, "invalid type"),
+        (
+            good.replace("joint = \"right_knee\"", "joint = 3"),
+            5,
+            "invalid type",
+        ),
     ];
     for (text, line, what) in cases {
         let r = CoordinateMapping::parse(&text, "map.toml").and_then(|mp| mp.apply(&m, &table));
         let e = r.unwrap_err();
-        assert_eq!((e.file.as_str(), e.line), ("map.toml", Some(line)), "{what}: {e}");
+        assert_eq!(
+            (e.file.as_str(), e.line),
+            ("map.toml", Some(line)),
+            "{what}: {e}"
+        );
         assert!(e.message.contains(what), "expected `{what}` in `{e}`");
     }
     // Columns neither soma's nor OpenSim's: asks for a mapping, at the labels line.
@@ -280,7 +345,14 @@ fn synthetic_skeleton(m: &Model) -> Vec<SynJoint> {
     let foot = m.body(17).unwrap().p_OkGk_K.normalize() * 0.15;
     let mut v = Vec::new();
     let mut add = |name, parent: Option<usize>, offset, body, c, end| {
-        v.push(SynJoint { name, parent, offset, body, c, end });
+        v.push(SynJoint {
+            name,
+            parent,
+            offset,
+            body,
+            c,
+            end,
+        });
         v.len() - 1
     };
     let hips = add("Hips", None, z, 1, i, None);
@@ -289,20 +361,71 @@ fn synthetic_skeleton(m: &Model) -> Vec<SynJoint> {
     let sp1 = add("Spine1", Some(sp), xi(3), 3, i, None);
     let neck = add("Neck", Some(sp1), xi(7), 7, i, None);
     let n1 = add("Neck1", Some(neck), xi(8) * 0.5, 0, i, None);
-    add("Head", Some(n1), xi(8) * 0.5, 8, i, Some(Vector3::new(0.0, 0.0, 0.2)));
+    add(
+        "Head",
+        Some(n1),
+        xi(8) * 0.5,
+        8,
+        i,
+        Some(Vector3::new(0.0, 0.0, 0.2)),
+    );
     for (side, sh, arm, fore, hand, c, s) in [
-        ("L", "LeftShoulder", "LeftArm", "LeftForeArm", "LeftHand", left, 1.0),
-        ("R", "RightShoulder", "RightArm", "RightForeArm", "RightHand", right, -1.0),
+        (
+            "L",
+            "LeftShoulder",
+            "LeftArm",
+            "LeftForeArm",
+            "LeftHand",
+            left,
+            1.0,
+        ),
+        (
+            "R",
+            "RightShoulder",
+            "RightArm",
+            "RightForeArm",
+            "RightHand",
+            right,
+            -1.0,
+        ),
     ] {
         let k = if side == "L" { 4 } else { 9 };
         let a = add(sh, Some(sp1), xi(k) * 0.5, 0, i, None);
         let b = add(arm, Some(a), xi(k) * 0.5, k, c, None);
-        let f = add(fore, Some(b), Vector3::new(0.0, s * len(k + 1), 0.0), k + 1, c, None);
-        add(hand, Some(f), Vector3::new(0.0, s * len(k + 2), 0.0), k + 2, c, Some(Vector3::new(0.0, s * 0.1, 0.0)));
+        let f = add(
+            fore,
+            Some(b),
+            Vector3::new(0.0, s * len(k + 1), 0.0),
+            k + 1,
+            c,
+            None,
+        );
+        add(
+            hand,
+            Some(f),
+            Vector3::new(0.0, s * len(k + 2), 0.0),
+            k + 2,
+            c,
+            Some(Vector3::new(0.0, s * 0.1, 0.0)),
+        );
     }
     for (hj, up, leg, ft, toe, k) in [
-        ("LHipJoint", "LeftUpLeg", "LeftLeg", "LeftFoot", "LeftToeBase", 15),
-        ("RHipJoint", "RightUpLeg", "RightLeg", "RightFoot", "RightToeBase", 12),
+        (
+            "LHipJoint",
+            "LeftUpLeg",
+            "LeftLeg",
+            "LeftFoot",
+            "LeftToeBase",
+            15,
+        ),
+        (
+            "RHipJoint",
+            "RightUpLeg",
+            "RightLeg",
+            "RightFoot",
+            "RightToeBase",
+            12,
+        ),
     ] {
         let a = add(hj, Some(hips), xi(k) * 0.5, 0, i, None);
         let b = add(up, Some(a), xi(k) * 0.5, k, i, None);
@@ -329,19 +452,33 @@ fn synthetic_bvh(m: &Model, motion: &Motion, shift: usize) -> String {
         let kw = if j == 0 { "ROOT" } else { "JOINT" };
         let o = to_file(&sk[j].offset) * 100.0;
         let ord = ORDERS[(j + shift) % 6];
-        let rot: Vec<String> = ord.iter().map(|x| format!("{}rotation", axis_name(*x))).collect();
-        let pos = if j == 0 { "Xposition Yposition Zposition " } else { "" };
+        let rot: Vec<String> = ord
+            .iter()
+            .map(|x| format!("{}rotation", axis_name(*x)))
+            .collect();
+        let pos = if j == 0 {
+            "Xposition Yposition Zposition "
+        } else {
+            ""
+        };
         let n = if j == 0 { 6 } else { 3 };
         s.push_str(&format!(
             "{pad}{kw} {}\n{pad}{{\n{pad}  OFFSET {} {} {}\n{pad}  CHANNELS {n} {pos}{}\n",
-            sk[j].name, o.x, o.y, o.z, rot.join(" ")
+            sk[j].name,
+            o.x,
+            o.y,
+            o.z,
+            rot.join(" ")
         ));
         for c in (0..sk.len()).filter(|&c| sk[c].parent == Some(j)) {
             write(s, sk, c, depth + 1, shift);
         }
         if let Some(e) = sk[j].end {
             let e = to_file(&e) * 100.0;
-            s.push_str(&format!("{pad}  End Site\n{pad}  {{\n{pad}    OFFSET {} {} {}\n{pad}  }}\n", e.x, e.y, e.z));
+            s.push_str(&format!(
+                "{pad}  End Site\n{pad}  {{\n{pad}    OFFSET {} {} {}\n{pad}  }}\n",
+                e.x, e.y, e.z
+            ));
         }
         s.push_str(&format!("{pad}}}\n"));
     }
@@ -355,7 +492,10 @@ fn synthetic_bvh(m: &Model, motion: &Motion, shift: usize) -> String {
         }
     }
     visit(&sk, 0, &mut order);
-    s.push_str(&format!("MOTION\nFrames: {}\nFrame Time: 0.01\n", motion.frames.len()));
+    s.push_str(&format!(
+        "MOTION\nFrames: {}\nFrame Time: 0.01\n",
+        motion.frames.len()
+    ));
     for c in &motion.frames {
         let mut d = Data::new(m);
         update_positions(m, c, &mut d);
@@ -413,7 +553,9 @@ fn bvh_other_axes_option() {
     let motion = known_motion(&m, 3);
     let text = synthetic_bvh(&m, &motion, 0);
     let b = parse_bvh(&text, "syn.bvh").unwrap();
-    let default = SkeletonMapping::cmu().apply(&m, &b, 0.01, BvhAxes::default()).unwrap();
+    let default = SkeletonMapping::cmu()
+        .apply(&m, &b, 0.01, BvhAxes::default())
+        .unwrap();
     assert!(max_rotation_difference(&motion, &default) < 1e-12);
     // With wrong axes the posture differs (the option is used).
     let wrong = SkeletonMapping::cmu()
@@ -457,7 +599,10 @@ fn cmu_fixture_imports_with_the_default_mapping() {
     update_positions(&m, &motion.frames[2], &mut d);
     let fore = d.S_0K[4] * down;
     let a = 80f64.to_radians();
-    assert!((fore - Vector3::new(a.sin(), a.cos(), 0.0)).norm() < 1e-12, "{fore}");
+    assert!(
+        (fore - Vector3::new(a.sin(), a.cos(), 0.0)).norm() < 1e-12,
+        "{fore}"
+    );
 }
 
 #[test]
@@ -465,17 +610,52 @@ fn bvh_faults_name_the_line() {
     let ok = "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n  JOINT Spine\n  {\n    OFFSET 0 10 0\n    CHANNELS 3 Zrotation Xrotation Yrotation\n    End Site\n    {\n      OFFSET 0 5 0\n    }\n  }\n}\nMOTION\nFrames: 2\nFrame Time: 0.0333\n0 90 0 0 0 0 0 0 0\n0 90 0 1 2 3 4 5 6\n";
     assert!(parse_bvh(ok, "f.bvh").is_ok());
     let cases: Vec<(String, usize, &str)> = vec![
-        (ok.replace("4 5 6\n", "4 5\n"), 20, "8 values, but the hierarchy has 9 channels"),
+        (
+            ok.replace("4 5 6\n", "4 5\n"),
+            20,
+            "8 values, but the hierarchy has 9 channels",
+        ),
         (ok.replace("4 5 6\n", "4 5 6 7\n"), 20, "10 values"),
-        (ok.replace("0 90 0 1 2 3 4 5 6\n", ""), 19, "1 frames, but `Frames: 2`"),
+        (
+            ok.replace("0 90 0 1 2 3 4 5 6\n", ""),
+            19,
+            "1 frames, but `Frames: 2`",
+        ),
         (ok.replace("4 5 6", "4 nan 6"), 20, "channel 8 (Spine)"),
         (ok.replace("Frames: 2", "Frames: 1"), 20, "more frames"),
-        (ok.replace("Frame Time: 0.0333", "Frame Time: -1"), 18, "positive number"),
-        (ok.replace("Frames: 2", "Frame: 2"), 17, "expected `Frames:`"),
-        (ok.replace("CHANNELS 3 Zrotation", "CHANNELS 3 Wrotation"), 9, "`Wrotation` is not a channel"),
-        (ok.replace("CHANNELS 3", "CHANNELS 2"), 9, "expected JOINT, End Site"),
-        (ok.replace("CHANNELS 3 Zrotation Xrotation Yrotation", "CHANNELS 3 Zrotation Zrotation Yrotation"), 9, "twice"),
-        (ok.replace("OFFSET 0 10 0", "OFFSET 0 NaN 0"), 8, "OFFSET of Spine"),
+        (
+            ok.replace("Frame Time: 0.0333", "Frame Time: -1"),
+            18,
+            "positive number",
+        ),
+        (
+            ok.replace("Frames: 2", "Frame: 2"),
+            17,
+            "expected `Frames:`",
+        ),
+        (
+            ok.replace("CHANNELS 3 Zrotation", "CHANNELS 3 Wrotation"),
+            9,
+            "`Wrotation` is not a channel",
+        ),
+        (
+            ok.replace("CHANNELS 3", "CHANNELS 2"),
+            9,
+            "expected JOINT, End Site",
+        ),
+        (
+            ok.replace(
+                "CHANNELS 3 Zrotation Xrotation Yrotation",
+                "CHANNELS 3 Zrotation Zrotation Yrotation",
+            ),
+            9,
+            "twice",
+        ),
+        (
+            ok.replace("OFFSET 0 10 0", "OFFSET 0 NaN 0"),
+            8,
+            "OFFSET of Spine",
+        ),
         (ok.replace("JOINT Spine", "JOINT Hips"), 6, "defined twice"),
         (ok.replace("ROOT", "RUT"), 2, "expected `ROOT`"),
         (ok.replace("MOTION\n", ""), 19, "no MOTION"),
@@ -490,8 +670,13 @@ fn bvh_faults_name_the_line() {
     // Mapping faults: a skeleton without the CMU names, bad scale, bad mapping file.
     let m = model();
     let b = parse_bvh(ok, "f.bvh").unwrap();
-    let e = SkeletonMapping::cmu().apply(&m, &b, 1.0, BvhAxes::default()).unwrap_err();
-    assert!(e.message.contains("no joint `Spine1`") && e.file == "f.bvh", "{e}");
+    let e = SkeletonMapping::cmu()
+        .apply(&m, &b, 1.0, BvhAxes::default())
+        .unwrap_err();
+    assert!(
+        e.message.contains("no joint `Spine1`") && e.file == "f.bvh",
+        "{e}"
+    );
     let map = "[[segment]]\njoint = \"pelvis\"\nbvh = \"Hips\"\n[[segment]]\njoint = \"lumbar\"\nbvh = \"Spine\"\ntoward = \"end\"\n";
     let mp = SkeletonMapping::parse(map, "s.toml").unwrap();
     let motion = mp.apply(&m, &b, 0.01, BvhAxes::default()).unwrap();
@@ -501,17 +686,45 @@ fn bvh_faults_name_the_line() {
         Err(ImportError { line: None, .. })
     ));
     for (text, line, what) in [
-        (map.replace("\"Spine\"\ntoward", "\"Spin\"\ntoward"), 4, "no joint `Spin`"),
-        (map.replace("\"lumbar\"", "\"lumbr\""), 4, "not a joint of model"),
-        (map.replace("\"end\"", "\"Hips\""), 4, "not a BVH joint below"),
-        (map.replace("toward = \"end\"", "align = \"up\""), 4, "align `up`"),
-        (map.replace("toward = \"end\"", "toward = \"end\"\nalign = \"lower\""), 4, "not both"),
-        (map.replace("bvh = \"Hips\"", "bvh = \"Hips\"\nfoo = 1"), 4, "unknown field"),
+        (
+            map.replace("\"Spine\"\ntoward", "\"Spin\"\ntoward"),
+            4,
+            "no joint `Spin`",
+        ),
+        (
+            map.replace("\"lumbar\"", "\"lumbr\""),
+            4,
+            "not a joint of model",
+        ),
+        (
+            map.replace("\"end\"", "\"Hips\""),
+            4,
+            "not a BVH joint below",
+        ),
+        (
+            map.replace("toward = \"end\"", "align = \"up\""),
+            4,
+            "align `up`",
+        ),
+        (
+            map.replace("toward = \"end\"", "toward = \"end\"\nalign = \"lower\""),
+            4,
+            "not both",
+        ),
+        (
+            map.replace("bvh = \"Hips\"", "bvh = \"Hips\"\nfoo = 1"),
+            4,
+            "unknown field",
+        ),
     ] {
         let e = SkeletonMapping::parse(&text, "s.toml")
             .and_then(|mp| mp.apply(&m, &b, 0.01, BvhAxes::default()))
             .unwrap_err();
-        assert_eq!((e.file.as_str(), e.line), ("s.toml", Some(line)), "{what}: {e}");
+        assert_eq!(
+            (e.file.as_str(), e.line),
+            ("s.toml", Some(line)),
+            "{what}: {e}"
+        );
         assert!(e.message.contains(what), "expected `{what}` in `{e}`");
     }
 }
