@@ -18,7 +18,7 @@ use std::path::Path;
 /// The motion file format option.
 #[derive(Clone, Copy, Debug, clap::ValueEnum, PartialEq, Eq)]
 pub enum MotionFormatArg {
-    /// From the file name (.mot, .sto, .bvh, .c3d).
+    /// From the file name (.mot, .sto, .bvh).
     Auto,
     /// OpenSim .mot / .sto.
     Mot,

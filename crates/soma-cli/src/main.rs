@@ -379,6 +379,11 @@ fn run(command: Command) -> Result<(String, u8), CliError> {
             let m = resolve_model(model.as_deref().unwrap_or(DEFAULT_MODEL))?;
             match (state, motion) {
                 (Some(state), None) => {
+                    if output.is_some() || cutoff.is_some() || no_filter || loads_from.is_some() {
+                        return Err(CliError(
+                            "-o, --cutoff, --no-filter and --loads-from are for --motion; --state gives one state's moments".into(),
+                        ));
+                    }
                     let p = load_pose(&m, Path::new(&state))?;
                     dynamics_report::inverse(&m, &p, &state, format).map_err(|e| {
                         CliError(format!("model {}, state {state}: {}", m.name(), e.0))

@@ -463,3 +463,17 @@ golden!(
     "--no-filter"
 );
 golden!(err_inverse_missing_file, "inverse", "--motion", "nope.mot");
+golden!(
+    err_inverse_c3d_is_markers,
+    "inverse",
+    "--motion",
+    "pc_int.c3d"
+);
+golden!(
+    err_inverse_state_with_motion_options,
+    "inverse",
+    "--state",
+    "s.json",
+    "-o",
+    "m.csv"
+);

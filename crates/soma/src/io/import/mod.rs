@@ -128,6 +128,16 @@ pub fn load_motion(
     let shown = path.display().to_string();
     let format = match options.format.or_else(|| MotionFormat::from_path(path)) {
         Some(f) => f,
+        None if path
+            .extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| e.eq_ignore_ascii_case("c3d")) =>
+        {
+            return Err(ImportError::file(
+                &shown,
+                "a C3D file holds marker trajectories, not a motion of the model (segment frames from markers are not available): read the markers with `soma import`",
+            ))
+        }
         None => {
             return Err(ImportError::file(
                 &shown,
