@@ -8,6 +8,7 @@ pub mod anthropometry;
 pub mod check;
 pub mod dynamics;
 pub mod inertia;
+pub mod inverse_motion;
 pub mod io;
 pub mod kinematics;
 pub mod model;
@@ -15,6 +16,7 @@ pub mod motion;
 pub mod notation;
 pub mod pose;
 pub mod rotation;
+pub mod signal;
 pub mod simulate;
 pub mod spatial;
 #[cfg(test)]
