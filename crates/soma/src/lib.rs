@@ -19,4 +19,5 @@ pub mod simulate;
 pub mod spatial;
 pub mod topology;
 pub mod units;
+pub mod view;
 pub mod whole_body;

@@ -1161,13 +1161,15 @@ fn assemble_mot(
 }
 
 /// One panel of a plot: its title, the y-axis description, and its series (label, points).
-struct Panel {
-    title: String,
-    y_desc: String,
-    series: Vec<(String, Vec<(f64, f64)>)>,
+/// One panel of a plot: a title, the y axis' label (with its unit) and labelled series of
+/// (time s, value) points. Shared with [`crate::view::plot`].
+pub(crate) struct Panel {
+    pub(crate) title: String,
+    pub(crate) y_desc: String,
+    pub(crate) series: Vec<(String, Vec<(f64, f64)>)>,
 }
 
-fn time_range(t0: Option<f64>, t1: Option<f64>) -> (f64, f64) {
+pub(crate) fn time_range(t0: Option<f64>, t1: Option<f64>) -> (f64, f64) {
     match (t0, t1) {
         (Some(a), Some(b)) if a.is_finite() && b.is_finite() && b > a => (a, b),
         (Some(a), _) if a.is_finite() => (a, a + 1.0),
@@ -1330,59 +1332,72 @@ fn tick_formatter(lo: f64, hi: f64) -> impl Fn(&f64) -> String {
     }
 }
 
+/// The width of a plot, and the height of each of its panels, pixels.
+pub(crate) const PLOT_WIDTH: u32 = 900;
+pub(crate) const PANEL_HEIGHT: u32 = 420;
+
 /// Draw the panels, stacked, into an SVG string (text as SVG text elements: no fonts needed).
-fn render(x_range: (f64, f64), panels: &[Panel]) -> Result<String, String> {
-    const WIDTH: u32 = 900;
-    const PANEL_HEIGHT: u32 = 420;
+pub(crate) fn render(x_range: (f64, f64), panels: &[Panel]) -> Result<String, String> {
     let height = PANEL_HEIGHT * panels.len().max(1) as u32;
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (WIDTH, height)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
-        let areas = root.split_evenly((panels.len().max(1), 1));
-        for (area, panel) in areas.iter().zip(panels) {
-            let (y0, y1) = y_range(&panel.series);
-            let mut chart = ChartBuilder::on(area)
-                .caption(&panel.title, ("sans-serif", 18))
-                .margin(12)
-                .x_label_area_size(45)
-                .y_label_area_size(80)
-                .build_cartesian_2d(x_range.0..x_range.1, y0..y1)
-                .map_err(|e| e.to_string())?;
-            let x_tick = tick_formatter(x_range.0, x_range.1);
-            let y_tick = tick_formatter(y0, y1);
-            chart
-                .configure_mesh()
-                .x_desc("time (s)")
-                .y_desc(panel.y_desc.as_str())
-                .x_label_formatter(&x_tick)
-                .y_label_formatter(&y_tick)
-                .draw()
-                .map_err(|e| e.to_string())?;
-            for (i, (label, pts)) in panel.series.iter().enumerate() {
-                let color = if label == "total" && panel.series.len() > 1 {
-                    BLACK
-                } else {
-                    COLORS[i % COLORS.len()]
-                };
-                let style = color.stroke_width(2);
-                chart
-                    .draw_series(LineSeries::new(pts.iter().copied(), style))
-                    .map_err(|e| e.to_string())?
-                    .label(label.as_str())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
-            }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .draw()
-                .map_err(|e| e.to_string())?;
-        }
+        let root = SVGBackend::with_string(&mut svg, (PLOT_WIDTH, height)).into_drawing_area();
+        draw_panels(&root, x_range, panels)?;
         root.present().map_err(|e| e.to_string())?;
     }
     Ok(svg)
+}
+
+/// Draw the panels, stacked, on any plotters drawing area: a white background, one chart per
+/// panel with the time axis, the panel's y label, tick labels, one line per series and a legend.
+pub(crate) fn draw_panels<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    x_range: (f64, f64),
+    panels: &[Panel],
+) -> Result<(), String> {
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let areas = root.split_evenly((panels.len().max(1), 1));
+    for (area, panel) in areas.iter().zip(panels) {
+        let (y0, y1) = y_range(&panel.series);
+        let mut chart = ChartBuilder::on(area)
+            .caption(&panel.title, ("sans-serif", 18))
+            .margin(12)
+            .x_label_area_size(45)
+            .y_label_area_size(80)
+            .build_cartesian_2d(x_range.0..x_range.1, y0..y1)
+            .map_err(|e| e.to_string())?;
+        let x_tick = tick_formatter(x_range.0, x_range.1);
+        let y_tick = tick_formatter(y0, y1);
+        chart
+            .configure_mesh()
+            .x_desc("time (s)")
+            .y_desc(panel.y_desc.as_str())
+            .x_label_formatter(&x_tick)
+            .y_label_formatter(&y_tick)
+            .draw()
+            .map_err(|e| e.to_string())?;
+        for (i, (label, pts)) in panel.series.iter().enumerate() {
+            let color = if label == "total" && panel.series.len() > 1 {
+                BLACK
+            } else {
+                COLORS[i % COLORS.len()]
+            };
+            let style = color.stroke_width(2);
+            chart
+                .draw_series(LineSeries::new(pts.iter().copied(), style))
+                .map_err(|e| e.to_string())?
+                .label(label.as_str())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| e.to_string())?;
+    }
+    Ok(())
 }
 
 fn opt(v: Option<f64>, unit: &str) -> String {

@@ -1,0 +1,147 @@
+//! Pictures of the body: a self-contained HTML page that shows a motion in 3D ([`html`]), a
+//! PNG snapshot drawn in Rust ([`raster`]), plots of a results folder ([`plot`]), and the
+//! reader of `soma simulate`'s results folder ([`results`]). All are built on a
+//! [`Motion`] of a [`Model`] (a pose is a motion of one frame), through its [`Scene`]: each
+//! body's ellipsoid of equal inertia and the sticks of a stick figure at each frame.
+
+pub mod html;
+pub mod plot;
+pub mod raster;
+pub mod results;
+pub mod scene;
+
+pub use html::{view_html, HtmlOptions};
+pub use raster::{view_png, PngOptions, ViewDirection};
+pub use results::{read_results, read_table, ResultsFolder, Table};
+pub use scene::{equal_inertia_ellipsoid, Ellipsoid, Frame, Scene, SceneBody};
+
+use crate::model::Model;
+use crate::motion::Motion;
+use std::path::PathBuf;
+use thiserror::Error;
+
+/// How the segments are drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Style {
+    /// Each body's ellipsoid of equal inertia (with thin sticks between the joints).
+    #[default]
+    Ellipsoids,
+    /// A stick figure: joint to joint, with a dot at each joint.
+    Sticks,
+}
+
+impl Style {
+    /// The style's name: `ellipsoids` or `sticks`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Style::Ellipsoids => "ellipsoids",
+            Style::Sticks => "sticks",
+        }
+    }
+}
+
+/// Why a picture or plot cannot be made: the file, the line or column, and the rule.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ViewError {
+    /// The results folder does not exist.
+    #[error("{}: no such results folder", .0.display())]
+    MissingFolder(PathBuf),
+    /// The results path is not a folder.
+    #[error("{}: not a folder (a results folder of `soma simulate` is expected)", .0.display())]
+    NotAFolder(PathBuf),
+    /// A file the folder must hold is not there.
+    #[error("{}: missing (not a complete results folder of `soma simulate`?)", .0.display())]
+    MissingFile(PathBuf),
+    /// A file cannot be read.
+    #[error("{}: cannot read: {message}", .path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The system's message.
+        message: String,
+    },
+    /// A CSV file that does not follow the format.
+    #[error("{}, line {line}: {message}", .path.display())]
+    Csv {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A row whose values are not a posture.
+    #[error("{}, line {line}: {message}", .path.display())]
+    Row {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A column the model or the request needs is not in the file.
+    #[error("{}: no column '{column}' (model {model})", .path.display())]
+    MissingColumn {
+        /// The file.
+        path: PathBuf,
+        /// The column.
+        column: String,
+        /// The model or quantity it was looked up for.
+        model: String,
+    },
+    /// `summary.json` cannot be read.
+    #[error("{}: {message}", .path.display())]
+    Summary {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// The motion does not fit the model.
+    #[error("{source_name}: {message}")]
+    Motion {
+        /// Where the motion came from.
+        source_name: String,
+        /// Why.
+        message: String,
+    },
+    /// A requested time outside the motion.
+    #[error("time {time} s is outside the motion ({start} s to {end} s)")]
+    TimeOutOfRange {
+        /// The time asked for, s.
+        time: f64,
+        /// The first sample's time, s.
+        start: f64,
+        /// The last sample's time, s.
+        end: f64,
+    },
+    /// A bad option (an image size of zero, a non-finite value).
+    #[error("{0}")]
+    Option(String),
+    /// A column asked for by name that no file of the folder has.
+    #[error("{}: no column '{column}' in {files} (see their header lines)", .dir.display())]
+    UnknownColumn {
+        /// The folder.
+        dir: PathBuf,
+        /// The column.
+        column: String,
+        /// The files searched.
+        files: String,
+    },
+    /// A plot could not be drawn or encoded.
+    #[error("cannot draw the plot: {0}")]
+    Plot(String),
+    /// The image could not be encoded.
+    #[error("cannot encode the PNG: {0}")]
+    Encode(String),
+}
+
+/// The scene of a motion, after checking that the motion fits the model.
+pub fn view_scene(model: &Model, motion: &Motion) -> Result<Scene, ViewError> {
+    motion.validate(model).map_err(|e| ViewError::Motion {
+        source_name: motion.source.clone(),
+        message: e.to_string(),
+    })?;
+    Ok(Scene::new(model, motion))
+}
