@@ -47,7 +47,7 @@ pub fn run(model: &str, to: ExportFormat, out: Option<&str>) -> Result<String, C
 
 /// Write `bytes` to `path` through a temporary file in the same directory, renamed over `path`
 /// only once it is complete: a failure leaves any existing file as it was and no partial file.
-fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+pub(crate) fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
     let shown = path.display();
     let name = path
         .file_name()

@@ -7,6 +7,7 @@ mod generate;
 mod kinematics_report;
 mod report;
 mod simulate;
+mod view;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use soma::anthropometry::{self, DEFAULT_MODEL};
@@ -222,6 +223,61 @@ enum Command {
         #[arg(short = 'o', long)]
         output: Option<String>,
     },
+    /// A self-contained HTML page that shows the body in 3D (play, pause, scrub, orbit), or a
+    /// PNG snapshot with --png: the reference posture, a pose, or a simulation result
+    /// (docs/view.md).
+    #[command(allow_negative_numbers = true)]
+    View {
+        /// A built-in model name or a model file [default: the result's model, or
+        /// huston-male-50].
+        model: Option<String>,
+        /// A pose file (docs/pose-format.md).
+        #[arg(long)]
+        pose: Option<String>,
+        /// A results folder of `soma simulate`.
+        #[arg(long)]
+        result: Option<String>,
+        /// The HTML page to write (atomically) [default: view.html, unless only --png is given].
+        #[arg(short = 'o', long)]
+        output: Option<String>,
+        /// Also (or only) write a PNG snapshot to this file.
+        #[arg(long)]
+        png: Option<String>,
+        /// How the segments are drawn.
+        #[arg(long, value_enum, default_value_t = view::StyleArg::Ellipsoids)]
+        style: view::StyleArg,
+        /// The camera direction [default: front for the PNG, iso for the page].
+        #[arg(long, value_enum)]
+        view: Option<view::ViewArg>,
+        /// The time shown (PNG) or shown first (page), s [default: the first sample].
+        #[arg(long)]
+        time: Option<f64>,
+        /// PNG width, pixels.
+        #[arg(long, default_value_t = 800)]
+        width: u32,
+        /// PNG height, pixels.
+        #[arg(long, default_value_t = 600)]
+        height: u32,
+    },
+    /// SVG plots of a results folder of `soma simulate`: a quantity or chosen columns against
+    /// time, with labelled axes and units (docs/view.md).
+    Plot {
+        /// The results folder.
+        result: String,
+        /// joint-angles, joint-moments, contact-forces, energy, momentum or mass-centre
+        /// [default: energy].
+        #[arg(long)]
+        quantity: Option<String>,
+        /// Comma-separated column names of the CSV files (e.g. left_knee.beta_deg,total.fz_N).
+        #[arg(long)]
+        columns: Option<String>,
+        /// The SVG file to write [default: QUANTITY.svg].
+        #[arg(short = 'o', long)]
+        output: Option<String>,
+        /// Write QUANTITY.svg into this folder instead.
+        #[arg(short = 'O', long = "out-dir")]
+        out_dir: Option<String>,
+    },
 }
 
 /// A failure the user can act on: the message, already naming the file, line, body and rule.
@@ -370,6 +426,42 @@ fn run(command: Command) -> Result<(String, u8), CliError> {
             table,
             output,
         } => generate::run(stature, mass, &sex, &table, output.as_deref()),
+        Command::View {
+            model,
+            pose,
+            result,
+            output,
+            png,
+            style,
+            view,
+            time,
+            width,
+            height,
+        } => view::run(&view::ViewArgs {
+            model,
+            pose,
+            result,
+            output,
+            png,
+            style,
+            view,
+            time,
+            width,
+            height,
+        }),
+        Command::Plot {
+            result,
+            quantity,
+            columns,
+            output,
+            out_dir,
+        } => view::plot(&view::PlotArgs {
+            result,
+            quantity,
+            columns,
+            output,
+            out_dir,
+        }),
     };
     text.map(|t| (t, 0))
 }

@@ -73,6 +73,7 @@ struct PageData {
     view: &'static str,
     start_frame: usize,
     bounds: [[f64; 3]; 2],
+    ground_z: f64,
     bodies: Vec<PageBody>,
     /// The body each stick belongs to (for its colour).
     stick_body: Vec<usize>,
@@ -111,6 +112,7 @@ pub fn scene_html(scene: &Scene, options: &HtmlOptions) -> Result<String, ViewEr
             [r5(lo.x), r5(lo.y), r5(lo.z)],
             [r5(hi.x), r5(hi.y), r5(hi.z)],
         ],
+        ground_z: r5(scene.ground_z),
         bodies: scene
             .bodies
             .iter()

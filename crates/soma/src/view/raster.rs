@@ -233,7 +233,7 @@ pub fn render_rgb(scene: &Scene, options: &PngOptions) -> Result<Vec<u8>, ViewEr
             let mut c = BACKGROUND.map(f64::from);
             let q = to_world(px, py);
             if dir.z < -1e-9 {
-                let t = -q.z / dir.z;
+                let t = (scene.ground_z - q.z) / dir.z;
                 let g = q + dir * t;
                 if g.x > lo.x - 1.0 && g.x < hi.x + 1.0 && g.y > lo.y - 1.0 && g.y < hi.y + 1.0 {
                     depth[i] = t;

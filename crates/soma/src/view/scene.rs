@@ -103,7 +103,14 @@ pub struct Scene {
     pub stick_bodies: Vec<usize>,
     /// The frames, in time order.
     pub frames: Vec<Frame>,
+    /// The height of the ground drawn, m: z = 0 (where `soma simulate` puts it) when no frame
+    /// reaches more than [`GROUND_TOLERANCE_M`] below it, else the lowest point of the motion
+    /// (a pose whose O1 is at O, as the reference configuration, stands on its own feet).
+    pub ground_z: f64,
 }
+
+/// How far below z = 0 a motion may reach and still be drawn on the ground z = 0, m.
+pub const GROUND_TOLERANCE_M: f64 = 0.1;
 
 impl Scene {
     /// The scene of a motion of a model. The motion must fit the model
@@ -171,13 +178,19 @@ impl Scene {
                 }
             })
             .collect();
-        Scene {
+        let mut scene = Scene {
             model: model.name().to_string(),
             source: motion.source.clone(),
             bodies,
             stick_bodies,
             frames,
+            ground_z: 0.0,
+        };
+        let low = scene.bounds().0.z;
+        if low < -GROUND_TOLERANCE_M {
+            scene.ground_z = low;
         }
+        scene
     }
 
     /// The index of the last frame at or before time `t` (s); the first frame before the start.
@@ -315,6 +328,16 @@ mod tests {
         assert_eq!(scene.frame_at(0.49), 0);
         assert_eq!(scene.frame_at(0.5), 1);
         assert_eq!(scene.frame_at(-1.0), 0);
+        assert_eq!(scene.ground_z, 0.0, "O1 lifted to 1.2 m: the feet are above z = 0");
+        let reference = Scene::new(
+            &m,
+            &Motion {
+                source: "reference".into(),
+                time_s: vec![0.0],
+                frames: vec![Configuration::reference(&m)],
+            },
+        );
+        assert!(reference.ground_z < -0.9, "{}", reference.ground_z);
         let (lo, hi) = scene.bounds();
         assert!(hi.z - lo.z > 1.5 && hi.z - lo.z < 3.0, "{lo} {hi}");
     }
