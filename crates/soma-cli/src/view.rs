@@ -138,10 +138,9 @@ pub fn run(args: &ViewArgs) -> Result<String, CliError> {
         )?;
         write_atomically(Path::new(&out), page.as_bytes())?;
         text += &format!(
-            "wrote {out}: {} of {}, {span} ({} bytes; open it in a browser)\n",
+            "wrote {out}: {} of {}, {span} (open it in a browser)\n",
             motion.source,
             m.name(),
-            page.len()
         );
     }
     if let Some(png) = &args.png {
