@@ -2,7 +2,8 @@
 # Runs every test of soma: the Rust unit, integration and golden-file tests of the workspace,
 # and the peer checks against Pinocchio (Python, PyPI `pin`), and of the exported files against
 # Pinocchio, MuJoCo, OpenSim and biorbd (`mujoco`, `opensim`, `biorbd`), which this script
-# installs with pinned versions (peers/requirements.txt) into .venv. This is the README's test command;
+# installs with pinned versions (peers/requirements.txt) into .venv, and the viewer's page in
+# headless Chromium (installed with apt-get when missing). This is the README's test command;
 # .ci/run calls it on a clean clone.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,6 +14,13 @@ if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c "import pinocchio" 2>/dev/
   .venv/bin/python -m pip install --quiet --disable-pip-version-check -r peers/requirements.txt
   cp peers/requirements.txt .venv/.requirements
 fi
+# The viewer's page is checked in headless Chromium (crates/soma-cli/tests/view_browser.rs).
+if [ -z "${SOMA_CHROMIUM:-}" ] && [ ! -x /usr/bin/chromium ]; then
+  echo "== installing chromium (Debian package) for the headless browser test of soma view"
+  sudo=""; [ "$(id -u)" = 0 ] || sudo="sudo"
+  $sudo apt-get update -qq && DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq chromium
+fi
+export SOMA_REQUIRE_BROWSER=1
 export SOMA_PYTHON="$PWD/.venv/bin/python"
 export SOMA_REQUIRE_PEERS=1
 cargo test --workspace --locked

@@ -53,9 +53,7 @@ pub struct ViewArgs {
 /// The motion to show and a line saying what it is.
 fn motion(args: &ViewArgs) -> Result<(Model, Motion), CliError> {
     match (&args.pose, &args.result) {
-        (Some(_), Some(_)) => Err(CliError(
-            "give either --pose or --result, not both".into(),
-        )),
+        (Some(_), Some(_)) => Err(CliError("give either --pose or --result, not both".into())),
         (Some(file), None) => {
             let m = crate::resolve_model(args.model.as_deref().unwrap_or(DEFAULT_MODEL))?;
             let p = load_pose(&m, Path::new(file))?;
@@ -109,7 +107,9 @@ fn direction(v: ViewArg) -> ViewDirection {
 pub fn run(args: &ViewArgs) -> Result<String, CliError> {
     if let Some(t) = args.time {
         if !t.is_finite() {
-            return Err(CliError(format!("--time {t}: not a finite number of seconds")));
+            return Err(CliError(format!(
+                "--time {t}: not a finite number of seconds"
+            )));
         }
     }
     let (m, motion) = motion(args)?;

@@ -94,7 +94,10 @@ fn view_reference_page() {
 #[test]
 fn view_reference_png_front() {
     let d = work("ref-png");
-    insta::assert_snapshot!(soma(&d, &["view", "--png", "ref.png", "--width", "400", "--height", "400"]));
+    insta::assert_snapshot!(soma(
+        &d,
+        &["view", "--png", "ref.png", "--width", "400", "--height", "400"]
+    ));
     assert!(!d.join("view.html").exists(), "only the PNG was asked");
     let (w, h, rgb) = decode(&d.join("ref.png"));
     assert_eq!((w, h), (400, 400));
@@ -110,7 +113,12 @@ fn view_reference_png_front() {
             })
         })
         .collect();
-    assert!(top.len() * 3 < x1 - x0, "top row span {} of {}", top.len(), x1 - x0);
+    assert!(
+        top.len() * 3 < x1 - x0,
+        "top row span {} of {}",
+        top.len(),
+        x1 - x0
+    );
     // Centred on the body's midline.
     let mid = (top[0] + top[top.len() - 1]) / 2;
     assert!((mid as i64 - (x0 + x1) as i64 / 2).abs() < 10);
@@ -121,7 +129,19 @@ fn view_pose_sticks_side_png() {
     let d = work("pose");
     insta::assert_snapshot!(soma(
         &d,
-        &["view", "--pose", "pose.toml", "--png", "p.png", "--style", "sticks", "--view", "side", "-o", "p.html"]
+        &[
+            "view",
+            "--pose",
+            "pose.toml",
+            "--png",
+            "p.png",
+            "--style",
+            "sticks",
+            "--view",
+            "side",
+            "-o",
+            "p.html"
+        ]
     ));
     let (w, h, rgb) = decode(&d.join("p.png"));
     assert_eq!((w, h), (800, 600));
@@ -136,7 +156,19 @@ fn view_result_page_and_png() {
     let d = work("result");
     insta::assert_snapshot!(soma(
         &d,
-        &["view", "--result", "result", "-o", "fall.html", "--png", "fall.png", "--time", "0.25", "--view", "iso"]
+        &[
+            "view",
+            "--result",
+            "result",
+            "-o",
+            "fall.html",
+            "--png",
+            "fall.png",
+            "--time",
+            "0.25",
+            "--view",
+            "iso"
+        ]
     ));
     let page = std::fs::read_to_string(d.join("fall.html")).unwrap();
     // 31 samples, 0 to 0.3 s; the page starts at the frame of 0.25 s.
@@ -152,7 +184,14 @@ fn plot_energy_default() {
     let d = work("plot-energy");
     insta::assert_snapshot!(soma(&d, &["plot", "result"]));
     let svg = std::fs::read_to_string(d.join("energy.svg")).unwrap();
-    for label in ["time (s)", "energy (J)", "relative value (1)", "kinetic", "potential", "Energy"] {
+    for label in [
+        "time (s)",
+        "energy (J)",
+        "relative value (1)",
+        "kinetic",
+        "potential",
+        "Energy",
+    ] {
         assert!(svg.contains(label), "no '{label}' in the plot");
     }
 }
@@ -162,11 +201,23 @@ fn plot_every_quantity_has_its_axis_labels() {
     let d = work("plot-all");
     std::fs::create_dir(d.join("plots")).unwrap();
     for (q, labels) in [
-        ("joint-angles", vec!["angle (deg)", "left_knee.beta", "Bryant angles"]),
-        ("joint-moments", vec!["moment (N m)", "force (N)", "right_hip.mx"]),
-        ("contact-forces", vec!["force (N)", "total.fz", "Vertical ground force"]),
+        (
+            "joint-angles",
+            vec!["angle (deg)", "left_knee.beta", "Bryant angles"],
+        ),
+        (
+            "joint-moments",
+            vec!["moment (N m)", "force (N)", "right_hip.mx"],
+        ),
+        (
+            "contact-forces",
+            vec!["force (N)", "total.fz", "Vertical ground force"],
+        ),
         ("energy", vec!["energy (J)"]),
-        ("momentum", vec!["linear momentum (kg m/s)", "angular momentum (kg m^2/s)"]),
+        (
+            "momentum",
+            vec!["linear momentum (kg m/s)", "angular momentum (kg m^2/s)"],
+        ),
         ("mass-centre", vec!["position (m)", "com.z"]),
     ] {
         let out = soma(&d, &["plot", "result", "--quantity", q, "-O", "plots"]);
@@ -186,10 +237,25 @@ fn plot_columns() {
     let d = work("plot-columns");
     insta::assert_snapshot!(soma(
         &d,
-        &["plot", "result", "--columns", "left_knee.beta_deg,total.fz_N,right_knee.beta_deg", "-o", "c.svg"]
+        &[
+            "plot",
+            "result",
+            "--columns",
+            "left_knee.beta_deg,total.fz_N,right_knee.beta_deg",
+            "-o",
+            "c.svg"
+        ]
     ));
     let svg = std::fs::read_to_string(d.join("c.svg")).unwrap();
-    for l in ["angle (deg)", "force (N)", "left_knee.beta", "right_knee.beta", "total.fz", "trajectory.csv", "contacts.csv"] {
+    for l in [
+        "angle (deg)",
+        "force (N)",
+        "left_knee.beta",
+        "right_knee.beta",
+        "total.fz",
+        "trajectory.csv",
+        "contacts.csv",
+    ] {
         assert!(svg.contains(l), "no '{l}'");
     }
 }
@@ -211,8 +277,20 @@ macro_rules! bad {
 
 fn nothing(_: &Path) {}
 
-bad!(error_missing_result_folder, nothing, "view", "--result", "no-such-folder");
-bad!(error_result_is_a_file, nothing, "view", "--result", "pose.toml");
+bad!(
+    error_missing_result_folder,
+    nothing,
+    "view",
+    "--result",
+    "no-such-folder"
+);
+bad!(
+    error_result_is_a_file,
+    nothing,
+    "view",
+    "--result",
+    "pose.toml"
+);
 bad!(
     error_result_without_trajectory,
     |d: &Path| std::fs::remove_file(d.join("result/trajectory.csv")).unwrap(),
@@ -273,25 +351,115 @@ bad!(
     |d: &Path| {
         let p = d.join("result/trajectory.csv");
         let t = std::fs::read_to_string(&p).unwrap();
-        std::fs::write(&p, t.replacen("\n0.020000000,", "\n0.005000000,", 1).replacen("\n0.010000000,", "\n0.030000000,", 1)).unwrap();
+        std::fs::write(
+            &p,
+            t.replacen("\n0.020000000,", "\n0.005000000,", 1).replacen(
+                "\n0.010000000,",
+                "\n0.030000000,",
+                1,
+            ),
+        )
+        .unwrap();
     },
     "view",
     "--result",
     "result"
 );
-bad!(error_time_out_of_range, nothing, "view", "--result", "result", "--time", "5");
-bad!(error_time_negative, nothing, "view", "--png", "x.png", "--time", "-1");
-bad!(error_time_nan, nothing, "view", "--result", "result", "--time", "nan");
+bad!(
+    error_time_out_of_range,
+    nothing,
+    "view",
+    "--result",
+    "result",
+    "--time",
+    "5"
+);
+bad!(
+    error_time_negative,
+    nothing,
+    "view",
+    "--png",
+    "x.png",
+    "--time",
+    "-1"
+);
+bad!(
+    error_time_nan,
+    nothing,
+    "view",
+    "--result",
+    "result",
+    "--time",
+    "nan"
+);
 bad!(error_time_not_a_number, nothing, "view", "--time", "soon");
-bad!(error_pose_and_result, nothing, "view", "--pose", "pose.toml", "--result", "result");
-bad!(error_bad_pose, nothing, "view", "--pose", "result/summary.json");
-bad!(error_png_zero_width, nothing, "view", "--png", "x.png", "--width", "0");
-bad!(error_output_directory_missing, nothing, "view", "-o", "no/such/dir/v.html");
+bad!(
+    error_pose_and_result,
+    nothing,
+    "view",
+    "--pose",
+    "pose.toml",
+    "--result",
+    "result"
+);
+bad!(
+    error_bad_pose,
+    nothing,
+    "view",
+    "--pose",
+    "result/summary.json"
+);
+bad!(
+    error_png_zero_width,
+    nothing,
+    "view",
+    "--png",
+    "x.png",
+    "--width",
+    "0"
+);
+bad!(
+    error_output_directory_missing,
+    nothing,
+    "view",
+    "-o",
+    "no/such/dir/v.html"
+);
 bad!(error_unknown_model, nothing, "view", "no-such-model");
-bad!(error_plot_unknown_quantity, nothing, "plot", "result", "--quantity", "speed");
-bad!(error_plot_unknown_column, nothing, "plot", "result", "--columns", "left_knee.beta_deg,knee_rad");
-bad!(error_plot_column_not_in_quantity, nothing, "plot", "result", "--quantity", "energy", "--columns", "total.fz_N");
-bad!(error_plot_empty_columns, nothing, "plot", "result", "--columns", ",");
+bad!(
+    error_plot_unknown_quantity,
+    nothing,
+    "plot",
+    "result",
+    "--quantity",
+    "speed"
+);
+bad!(
+    error_plot_unknown_column,
+    nothing,
+    "plot",
+    "result",
+    "--columns",
+    "left_knee.beta_deg,knee_rad"
+);
+bad!(
+    error_plot_column_not_in_quantity,
+    nothing,
+    "plot",
+    "result",
+    "--quantity",
+    "energy",
+    "--columns",
+    "total.fz_N"
+);
+bad!(
+    error_plot_empty_columns,
+    nothing,
+    "plot",
+    "result",
+    "--columns",
+    ","
+);
 bad!(error_plot_missing_folder, nothing, "plot", "nowhere");
 bad!(
     error_plot_missing_file,
@@ -307,4 +475,13 @@ bad!(
     "plot",
     "result"
 );
-bad!(error_plot_both_outputs, nothing, "plot", "result", "-o", "a.svg", "-O", ".");
+bad!(
+    error_plot_both_outputs,
+    nothing,
+    "plot",
+    "result",
+    "-o",
+    "a.svg",
+    "-O",
+    "."
+);

@@ -24,7 +24,10 @@ fn browser() -> Option<PathBuf> {
             p.display()
         );
     }
-    eprintln!("skipped: no Chromium at {} (set SOMA_CHROMIUM)", p.display());
+    eprintln!(
+        "skipped: no Chromium at {} (set SOMA_CHROMIUM)",
+        p.display()
+    );
     None
 }
 
@@ -121,10 +124,22 @@ fn check_page(exe: &Path, dir: &Path, page: &str, min_pixels: usize) {
     assert_eq!(title(&dom), "soma view: ready", "page {}", page.display());
     let shot = dir.join("shot.png");
     let _ = std::fs::remove_file(&shot);
-    chromium(exe, dir, &page, &[format!("--screenshot={}", shot.display())]);
+    chromium(
+        exe,
+        dir,
+        &page,
+        &[format!("--screenshot={}", shot.display())],
+    );
     let (n, colours) = body_pixels(&shot);
-    eprintln!("{}: {n} body pixels in the middle, {colours} colours", page.display());
-    assert!(n >= min_pixels, "{}: {n} body pixels in the middle", page.display());
+    eprintln!(
+        "{}: {n} body pixels in the middle, {colours} colours",
+        page.display()
+    );
+    assert!(
+        n >= min_pixels,
+        "{}: {n} body pixels in the middle",
+        page.display()
+    );
     assert!(colours > 50, "{colours} colours: a flat picture");
 }
 
@@ -134,7 +149,18 @@ fn the_reference_posture_loads_and_shows_a_body() {
     let d = work("ref");
     soma(&d, &["view", "-o", "ref.html"]);
     check_page(&exe, &d, "ref.html", 5000);
-    soma(&d, &["view", "-o", "sticks.html", "--style", "sticks", "--view", "front"]);
+    soma(
+        &d,
+        &[
+            "view",
+            "-o",
+            "sticks.html",
+            "--style",
+            "sticks",
+            "--view",
+            "front",
+        ],
+    );
     check_page(&exe, &d, "sticks.html", 1000);
 }
 
@@ -144,7 +170,10 @@ fn a_result_loads_and_shows_a_body() {
     let d = work("result");
     let fixture = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/view-result");
     let f = fixture.to_string_lossy().into_owned();
-    soma(&d, &["view", "--result", &f, "-o", "fall.html", "--time", "0.3"]);
+    soma(
+        &d,
+        &["view", "--result", &f, "-o", "fall.html", "--time", "0.3"],
+    );
     check_page(&exe, &d, "fall.html", 3000);
 }
 
@@ -157,7 +186,12 @@ fn a_script_error_shows_in_the_title() {
     let page = std::fs::read_to_string(d.join("ok.html")).unwrap();
     let broken = page.replacen("{\"model\":", "{\"model\"", 1);
     std::fs::write(d.join("broken.html"), broken).unwrap();
-    let dom = chromium(&exe, &d, &d.join("broken.html"), &["--dump-dom".to_string()]);
+    let dom = chromium(
+        &exe,
+        &d,
+        &d.join("broken.html"),
+        &["--dump-dom".to_string()],
+    );
     let t = title(&dom);
     assert!(t.starts_with("soma view: error: "), "title {t}");
 }

@@ -128,7 +128,12 @@ pub fn scene_html(scene: &Scene, options: &HtmlOptions) -> Result<String, ViewEr
         c: scene
             .frames
             .iter()
-            .map(|f| f.centres.iter().flat_map(|v| v.iter().map(|x| r5(*x))).collect())
+            .map(|f| {
+                f.centres
+                    .iter()
+                    .flat_map(|v| v.iter().map(|x| r5(*x)))
+                    .collect()
+            })
             .collect(),
         r: scene
             .frames
@@ -151,7 +156,12 @@ pub fn scene_html(scene: &Scene, options: &HtmlOptions) -> Result<String, ViewEr
         o: scene
             .frames
             .iter()
-            .map(|f| f.joints.iter().flat_map(|v| v.iter().map(|x| r5(*x))).collect())
+            .map(|f| {
+                f.joints
+                    .iter()
+                    .flat_map(|v| v.iter().map(|x| r5(*x)))
+                    .collect()
+            })
             .collect(),
         s: scene
             .frames

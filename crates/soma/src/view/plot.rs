@@ -129,7 +129,10 @@ fn by_joint(
         let joint = name.split('.').next().unwrap_or(name).to_string();
         let y_desc = unit_of(name).map_or("value", |u| u.1).to_string();
         let s = series(t, time, name);
-        match panels.iter_mut().find(|(j, p)| *j == joint && p.y_desc == y_desc) {
+        match panels
+            .iter_mut()
+            .find(|(j, p)| *j == joint && p.y_desc == y_desc)
+        {
             Some((_, p)) => p.series.push(s),
             None => panels.push((
                 joint.clone(),
@@ -207,12 +210,7 @@ fn quantity_panels(folder: &ResultsFolder, q: Quantity) -> Result<(Vec<Panel>, &
             ]
         }
         Quantity::Energy => vec![
-            panel(
-                "Energy",
-                t,
-                time,
-                &names_where(t, |n| n.ends_with("_J")),
-            ),
+            panel("Energy", t, time, &names_where(t, |n| n.ends_with("_J"))),
             panel(
                 "Relative drift of the total energy",
                 t,
@@ -241,7 +239,10 @@ fn quantity_panels(folder: &ResultsFolder, q: Quantity) -> Result<(Vec<Panel>, &
             &names_where(t, |n| n.starts_with("com.") && n.ends_with("_m")),
         )],
     };
-    let panels: Vec<Panel> = panels.into_iter().filter(|p| !p.series.is_empty()).collect();
+    let panels: Vec<Panel> = panels
+        .into_iter()
+        .filter(|p| !p.series.is_empty())
+        .collect();
     if panels.is_empty() {
         return Err(ViewError::MissingColumn {
             path: t.path.clone(),

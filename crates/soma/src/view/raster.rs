@@ -108,8 +108,8 @@ struct Solid {
 }
 
 fn solid(c: Vector3<f64>, r: &Matrix3<f64>, a: [f64; 3], rgb: [u8; 3], cam: &Camera) -> Solid {
-    let a_inv = Matrix3::from_diagonal(&Vector3::new(1.0 / a[0], 1.0 / a[1], 1.0 / a[2]))
-        * r.transpose();
+    let a_inv =
+        Matrix3::from_diagonal(&Vector3::new(1.0 / a[0], 1.0 / a[1], 1.0 / a[2])) * r.transpose();
     let half = |axis: &Vector3<f64>| {
         (0..3)
             .map(|j| (a[j] * r.column(j).dot(axis)).powi(2))
@@ -199,7 +199,12 @@ pub fn render_rgb(scene: &Scene, options: &PngOptions) -> Result<Vec<u8>, ViewEr
         solids.push(solid(*j, &eye, [rj; 3], rgb, &cam));
     }
     // Fit the frame's image-plane extent into 85 % of the image.
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
     for s in &solids {
         let (x, y) = (s.c.dot(&cam.right), s.c.dot(&cam.up));
         x0 = x0.min(x - s.ext.0);
@@ -212,7 +217,8 @@ pub fn render_rgb(scene: &Scene, options: &PngOptions) -> Result<Vec<u8>, ViewEr
     }
     let ss = 2u32; // supersampling
     let (sw, sh) = ((w * ss) as usize, (h * ss) as usize);
-    let scale = (0.85 * sw as f64 / (x1 - x0).max(1e-3)).min(0.85 * sh as f64 / (y1 - y0).max(1e-3));
+    let scale =
+        (0.85 * sw as f64 / (x1 - x0).max(1e-3)).min(0.85 * sh as f64 / (y1 - y0).max(1e-3));
     let (xc, yc) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
     let far = 100.0; // the ray's origin, m in front of the image plane
     let to_world = |px: usize, py: usize| -> Vector3<f64> {
@@ -254,10 +260,20 @@ pub fn render_rgb(scene: &Scene, options: &PngOptions) -> Result<Vec<u8>, ViewEr
     }
     for s in &solids {
         let (cx, cy) = (s.c.dot(&cam.right), s.c.dot(&cam.up));
-        let px0 = (((cx - s.ext.0 - xc) * scale + sw as f64 / 2.0).floor().max(0.0)) as usize;
-        let px1 = (((cx + s.ext.0 - xc) * scale + sw as f64 / 2.0).ceil().max(0.0) as usize).min(sw);
-        let py0 = ((sh as f64 / 2.0 - (cy + s.ext.1 - yc) * scale).floor().max(0.0)) as usize;
-        let py1 = ((sh as f64 / 2.0 - (cy - s.ext.1 - yc) * scale).ceil().max(0.0) as usize).min(sh);
+        let px0 = (((cx - s.ext.0 - xc) * scale + sw as f64 / 2.0)
+            .floor()
+            .max(0.0)) as usize;
+        let px1 = (((cx + s.ext.0 - xc) * scale + sw as f64 / 2.0)
+            .ceil()
+            .max(0.0) as usize)
+            .min(sw);
+        let py0 = ((sh as f64 / 2.0 - (cy + s.ext.1 - yc) * scale)
+            .floor()
+            .max(0.0)) as usize;
+        let py1 = ((sh as f64 / 2.0 - (cy - s.ext.1 - yc) * scale)
+            .ceil()
+            .max(0.0) as usize)
+            .min(sh);
         let ud = s.a_inv * dir;
         let qa = ud.dot(&ud);
         for py in py0..py1 {
@@ -272,7 +288,7 @@ pub fn render_rgb(scene: &Scene, options: &PngOptions) -> Result<Vec<u8>, ViewEr
                 }
                 let t = (-qb - disc.sqrt()) / (2.0 * qa);
                 let i = py * sw + px;
-                if !(t < depth[i]) {
+                if t.is_nan() || t >= depth[i] {
                     continue;
                 }
                 depth[i] = t;
@@ -283,8 +299,7 @@ pub fn render_rgb(scene: &Scene, options: &PngOptions) -> Result<Vec<u8>, ViewEr
                 let half = (light + cam.eye).normalize();
                 let spec = n.dot(&half).max(0.0).powi(24) * 0.18;
                 for k in 0..3 {
-                    rgb[3 * i + k] =
-                        f64::from(s.rgb[k]) * (0.38 + 0.72 * diffuse) + 255.0 * spec;
+                    rgb[3 * i + k] = f64::from(s.rgb[k]) * (0.38 + 0.72 * diffuse) + 255.0 * spec;
                 }
             }
         }
@@ -301,7 +316,8 @@ pub fn render_rgb(scene: &Scene, options: &PngOptions) -> Result<Vec<u8>, ViewEr
                         v += rgb[3 * i + k];
                     }
                 }
-                out[(y * w as usize + x) * 3 + k] = (v / (ss * ss) as f64).round().clamp(0.0, 255.0) as u8;
+                out[(y * w as usize + x) * 3 + k] =
+                    (v / (ss * ss) as f64).round().clamp(0.0, 255.0) as u8;
             }
         }
     }
@@ -326,7 +342,11 @@ pub fn encode_png(width: u32, height: u32, rgb: &[u8]) -> Result<Vec<u8>, ViewEr
 }
 
 /// A PNG snapshot of a motion of a model at one time (a pose is a motion of one frame).
-pub fn view_png(model: &Model, motion: &Motion, options: &PngOptions) -> Result<Vec<u8>, ViewError> {
+pub fn view_png(
+    model: &Model,
+    motion: &Motion,
+    options: &PngOptions,
+) -> Result<Vec<u8>, ViewError> {
     let scene = view_scene(model, motion)?;
     let rgb = render_rgb(&scene, options)?;
     encode_png(options.width, options.height, &rgb)
@@ -424,7 +444,10 @@ mod tests {
             width: 0,
             ..PngOptions::default()
         };
-        assert!(matches!(view_png(&m, &motion, &zero), Err(ViewError::Option(_))));
+        assert!(matches!(
+            view_png(&m, &motion, &zero),
+            Err(ViewError::Option(_))
+        ));
         for t in [f64::NAN, -1.0, 0.5] {
             let o = PngOptions {
                 time_s: Some(t),

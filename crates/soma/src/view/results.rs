@@ -97,7 +97,7 @@ pub fn read_table(path: &Path) -> Result<Table, ViewError> {
             columns[j].push(v);
         }
     }
-    if columns.first().map_or(true, |c| c.is_empty()) {
+    if columns.is_empty() || columns[0].is_empty() {
         return Err(bad(2, "no rows after the header".into()));
     }
     Ok(Table {
@@ -134,11 +134,10 @@ pub fn read_results(dir: &Path) -> Result<ResultsFolder, ViewError> {
             path: summary.clone(),
             message: e.to_string(),
         })?;
-        let v: serde_json::Value =
-            serde_json::from_str(&text).map_err(|e| ViewError::Summary {
-                path: summary.clone(),
-                message: e.to_string(),
-            })?;
+        let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| ViewError::Summary {
+            path: summary.clone(),
+            message: e.to_string(),
+        })?;
         let get = |k: &str| {
             v.get("run")
                 .and_then(|r| r.get(k))
@@ -181,9 +180,7 @@ impl ResultsFolder {
             column,
             model: model.name().to_string(),
         };
-        let time = t
-            .column("time_s")
-            .ok_or_else(|| missing("time_s".into()))?;
+        let time = t.column("time_s").ok_or_else(|| missing("time_s".into()))?;
         let mut cols = Vec::new();
         for (i, n) in coordinate_names(model).iter().enumerate() {
             let (name, scale) = if i < 3 {

@@ -42,7 +42,10 @@ pub fn equal_inertia_ellipsoid(m: f64, moments: [f64; 3], axes: Matrix3<f64>) ->
     let k = 5.0 / (2.0 * m);
     let mut semi_axes = [0.0; 3];
     let mut clamped = [false; 3];
-    for (i, r) in [i2 + i3 - i1, i3 + i1 - i2, i1 + i2 - i3].iter().enumerate() {
+    for (i, r) in [i2 + i3 - i1, i3 + i1 - i2, i1 + i2 - i3]
+        .iter()
+        .enumerate()
+    {
         let a = (k * r).max(0.0).sqrt();
         if a.is_finite() && a >= MIN_SEMI_AXIS_M {
             semi_axes[i] = a;
@@ -195,10 +198,10 @@ impl Scene {
 
     /// The index of the last frame at or before time `t` (s); the first frame before the start.
     pub fn frame_at(&self, t: f64) -> usize {
-        match self.frames.iter().rposition(|f| f.time_s <= t + 1e-12) {
-            Some(i) => i,
-            None => 0,
-        }
+        self.frames
+            .iter()
+            .rposition(|f| f.time_s <= t + 1e-12)
+            .unwrap_or(0)
     }
 
     /// The smallest box holding every ellipsoid of every frame, m: (min, max) corners in R.
@@ -266,13 +269,13 @@ mod tests {
             if e.clamped.iter().any(|&c| c) {
                 continue;
             }
-            for i in 0..3 {
+            for (i, back_i) in back.iter().enumerate() {
                 assert!(
-                    (back[i] - p.moments[i]).abs() <= 1e-12 * p.moments[2],
+                    (back_i - p.moments[i]).abs() <= 1e-12 * p.moments[2],
                     "body {}: I{} = {} from the ellipsoid, {} from the model",
                     b.number,
                     i + 1,
-                    back[i],
+                    back_i,
                     p.moments[i]
                 );
             }
@@ -328,7 +331,10 @@ mod tests {
         assert_eq!(scene.frame_at(0.49), 0);
         assert_eq!(scene.frame_at(0.5), 1);
         assert_eq!(scene.frame_at(-1.0), 0);
-        assert_eq!(scene.ground_z, 0.0, "O1 lifted to 1.2 m: the feet are above z = 0");
+        assert_eq!(
+            scene.ground_z, 0.0,
+            "O1 lifted to 1.2 m: the feet are above z = 0"
+        );
         let reference = Scene::new(
             &m,
             &Motion {
