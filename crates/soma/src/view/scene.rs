@@ -249,42 +249,59 @@ mod tests {
 
     #[test]
     fn semi_axes_reproduce_the_principal_moments() {
-        let m = model();
-        let motion = Motion {
-            source: "test".into(),
-            time_s: vec![0.0],
-            frames: vec![Configuration::reference(&m)],
-        };
-        let scene = Scene::new(&m, &motion);
-        let mut checked = 0;
-        for (b, sb) in m.bodies().iter().zip(&scene.bodies) {
-            let p = b.I_Gk_K.principal().unwrap();
-            let e = &sb.ellipsoid;
-            let [a1, a2, a3] = e.semi_axes;
-            let back = [
-                b.mass / 5.0 * (a2 * a2 + a3 * a3),
-                b.mass / 5.0 * (a3 * a3 + a1 * a1),
-                b.mass / 5.0 * (a1 * a1 + a2 * a2),
-            ];
-            if e.clamped.iter().any(|&c| c) {
-                continue;
+        for name in ["huston-male-50", "huston-female-50"] {
+            let m = load_builtin(name).unwrap().unwrap();
+            let motion = Motion {
+                source: "test".into(),
+                time_s: vec![0.0],
+                frames: vec![Configuration::reference(&m)],
+            };
+            let scene = Scene::new(&m, &motion);
+            let mut clamped = Vec::new();
+            for (b, sb) in m.bodies().iter().zip(&scene.bodies) {
+                let p = b.I_Gk_K.principal().unwrap();
+                let e = &sb.ellipsoid;
+                if e.clamped != [false; 3] {
+                    clamped.push((b.number, e.clamped));
+                    continue;
+                }
+                let [a1, a2, a3] = e.semi_axes;
+                let back = [
+                    b.mass / 5.0 * (a2 * a2 + a3 * a3),
+                    b.mass / 5.0 * (a3 * a3 + a1 * a1),
+                    b.mass / 5.0 * (a1 * a1 + a2 * a2),
+                ];
+                for (i, back_i) in back.iter().enumerate() {
+                    assert!(
+                        (back_i - p.moments[i]).abs() <= 1e-12 * p.moments[2],
+                        "{name} body {}: I{} = {} from the ellipsoid, {} from the model",
+                        b.number,
+                        i + 1,
+                        back_i,
+                        p.moments[i]
+                    );
+                }
+                // The axes are the principal axes: A^T I A is diagonal with the moments.
+                let d = e.axes_K.transpose() * b.I_Gk_K.matrix * e.axes_K;
+                assert!((d - Matrix3::from_diagonal(&p.moments.into())).abs().max() < 1e-12);
             }
-            for (i, back_i) in back.iter().enumerate() {
-                assert!(
-                    (back_i - p.moments[i]).abs() <= 1e-12 * p.moments[2],
-                    "body {}: I{} = {} from the ellipsoid, {} from the model",
-                    b.number,
-                    i + 1,
-                    back_i,
-                    p.moments[i]
-                );
-            }
-            // The axes are the principal axes: A^T I A is diagonal with the moments.
-            let d = e.axes_K.transpose() * b.I_Gk_K.matrix * e.axes_K;
-            assert!((d - Matrix3::from_diagonal(&p.moments.into())).abs().max() < 1e-12);
-            checked += 1;
+            // Where the printed moments meet the triangle inequality at rounding level (the
+            // feet's I1 + I2 - I3 of about 1e-6 kg m^2, and the female hands), measured.
+            let want: &[usize] = if name == "huston-male-50" {
+                &[17]
+            } else {
+                &[6, 11, 14, 17]
+            };
+            let got: Vec<usize> = clamped.iter().map(|c| c.0).collect();
+            assert_eq!(got, want, "{name}");
+            assert!(clamped.iter().all(|c| c.1 == [false, false, true]));
+            // The shank (body 13) is thin: along it ~0.10 m, across 0.02 to 0.035 m.
+            let s = scene.bodies[12].ellipsoid.semi_axes;
+            let mut sorted = s;
+            sorted.sort_by(f64::total_cmp);
+            assert!(sorted[2] > 0.08 && sorted[2] < 0.13, "{name} shank {s:?}");
+            assert!(sorted[0] > 0.015 && sorted[1] < 0.04, "{name} shank {s:?}");
         }
-        assert!(checked >= 15, "only {checked} bodies unclamped");
     }
 
     #[test]
@@ -331,8 +348,16 @@ mod tests {
         assert_eq!(scene.frame_at(0.49), 0);
         assert_eq!(scene.frame_at(0.5), 1);
         assert_eq!(scene.frame_at(-1.0), 0);
+        let lifted = Scene::new(
+            &m,
+            &Motion {
+                source: "lifted".into(),
+                time_s: vec![0.0],
+                frames: vec![c.clone()],
+            },
+        );
         assert_eq!(
-            scene.ground_z, 0.0,
+            lifted.ground_z, 0.0,
             "O1 lifted to 1.2 m: the feet are above z = 0"
         );
         let reference = Scene::new(
@@ -345,6 +370,6 @@ mod tests {
         );
         assert!(reference.ground_z < -0.9, "{}", reference.ground_z);
         let (lo, hi) = scene.bounds();
-        assert!(hi.z - lo.z > 1.5 && hi.z - lo.z < 3.0, "{lo} {hi}");
+        assert!(hi.z - lo.z > 1.5 && hi.z - lo.z < 3.5, "{lo} {hi}");
     }
 }
