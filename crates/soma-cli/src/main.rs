@@ -259,8 +259,8 @@ enum Command {
         #[arg(long, default_value_t = 600)]
         height: u32,
     },
-    /// SVG plots of a results folder of `soma simulate`: a quantity or chosen columns against
-    /// time, with labelled axes and units (docs/view.md).
+    /// SVG or PNG plots of a results folder of `soma simulate`: a quantity or chosen columns
+    /// against time, with labelled axes and units (docs/view.md).
     Plot {
         /// The results folder.
         result: String,
@@ -271,10 +271,13 @@ enum Command {
         /// Comma-separated column names of the CSV files (e.g. left_knee.beta_deg,total.fz_N).
         #[arg(long)]
         columns: Option<String>,
-        /// The SVG file to write [default: QUANTITY.svg].
+        /// svg or png [default: png if -o ends in .png, else svg].
+        #[arg(long, value_enum)]
+        format: Option<view::PlotFormat>,
+        /// The file to write [default: QUANTITY.svg or QUANTITY.png].
         #[arg(short = 'o', long)]
         output: Option<String>,
-        /// Write QUANTITY.svg into this folder instead.
+        /// Write QUANTITY.svg (or .png) into this folder instead.
         #[arg(short = 'O', long = "out-dir")]
         out_dir: Option<String>,
     },
@@ -453,9 +456,11 @@ fn run(command: Command) -> Result<(String, u8), CliError> {
             result,
             quantity,
             columns,
+            format,
             output,
             out_dir,
         } => view::plot(&view::PlotArgs {
+            format,
             result,
             quantity,
             columns,

@@ -10,7 +10,7 @@ use soma::kinematics::Configuration;
 use soma::model::Model;
 use soma::motion::Motion;
 use soma::pose::load_pose;
-use soma::view::plot::{plot_svg, Quantity, QUANTITIES};
+use soma::view::plot::{plot_png, plot_svg, Quantity, QUANTITIES};
 use soma::view::{
     read_results, view_html, view_png, HtmlOptions, PngOptions, Style, ViewDirection,
 };
@@ -166,8 +166,18 @@ pub fn run(args: &ViewArgs) -> Result<String, CliError> {
     Ok(text)
 }
 
+/// The file format of a plot.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum PlotFormat {
+    /// SVG (text as text)
+    Svg,
+    /// PNG (900 pixels wide, 420 a panel)
+    Png,
+}
+
 /// The options of `soma plot`.
 pub struct PlotArgs {
+    pub format: Option<PlotFormat>,
     pub result: String,
     pub quantity: Option<String>,
     pub columns: Option<String>,
@@ -175,7 +185,8 @@ pub struct PlotArgs {
     pub out_dir: Option<String>,
 }
 
-/// Run `soma plot`: one SVG file of a quantity or of chosen columns.
+/// Run `soma plot`: one SVG or PNG file of a quantity or of chosen columns. The format is
+/// `--format`, else PNG when `-o` ends in `.png`, else SVG.
 pub fn plot(args: &PlotArgs) -> Result<String, CliError> {
     let quantity = match &args.quantity {
         None => None,
@@ -197,7 +208,14 @@ pub fn plot(args: &PlotArgs) -> Result<String, CliError> {
         return Err(CliError("--columns: no column names given".into()));
     }
     let folder = read_results(Path::new(&args.result))?;
-    let svg = plot_svg(&folder, quantity, columns.as_deref())?;
+    let format = args.format.unwrap_or(match &args.output {
+        Some(o) if o.to_ascii_lowercase().ends_with(".png") => PlotFormat::Png,
+        _ => PlotFormat::Svg,
+    });
+    let ext = match format {
+        PlotFormat::Svg => "svg",
+        PlotFormat::Png => "png",
+    };
     let stem = match (quantity, &columns) {
         (Some(q), None) => q.name().to_string(),
         (None, None) => Quantity::Energy.name().to_string(),
@@ -208,13 +226,18 @@ pub fn plot(args: &PlotArgs) -> Result<String, CliError> {
             return Err(CliError("give either -o FILE or -O DIR, not both".into()))
         }
         (Some(o), None) => PathBuf::from(o),
-        (None, Some(d)) => Path::new(d).join(format!("{stem}.svg")),
-        (None, None) => PathBuf::from(format!("{stem}.svg")),
+        (None, Some(d)) => Path::new(d).join(format!("{stem}.{ext}")),
+        (None, None) => PathBuf::from(format!("{stem}.{ext}")),
     };
-    write_atomically(&path, svg.as_bytes())?;
+    let bytes = match format {
+        PlotFormat::Svg => plot_svg(&folder, quantity, columns.as_deref())?.into_bytes(),
+        PlotFormat::Png => plot_png(&folder, quantity, columns.as_deref())?,
+    };
+    write_atomically(&path, &bytes)?;
     Ok(format!(
-        "wrote {}: SVG plot of {} from {}\n",
+        "wrote {}: {} plot of {} from {}\n",
         path.display(),
+        ext.to_uppercase(),
         match &columns {
             Some(c) => format!("columns {}", c.join(", ")),
             None => stem,

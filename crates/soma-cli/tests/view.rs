@@ -233,6 +233,45 @@ fn plot_every_quantity_has_its_axis_labels() {
 }
 
 #[test]
+fn plot_png() {
+    let d = work("plot-png");
+    insta::assert_snapshot!(soma(
+        &d,
+        &[
+            "plot",
+            "result",
+            "--quantity",
+            "contact-forces",
+            "-o",
+            "cf.png"
+        ]
+    ));
+    let (w, h, rgb) = decode(&d.join("cf.png"));
+    // Two panels of 420 pixels, 900 wide, like the SVG.
+    assert_eq!((w, h), (900, 840));
+    let dark = rgb.chunks(3).filter(|p| p.iter().all(|&c| c < 80)).count();
+    let white = rgb
+        .chunks(3)
+        .filter(|p| p.iter().all(|&c| c == 255))
+        .count();
+    // Axes, ticks and text are dark; most of the picture is white.
+    assert!(dark > 5000, "{dark} dark pixels");
+    assert!(white > (w * h) as usize / 2, "{white} white pixels");
+    // Text was drawn: the top rows hold the title, centred.
+    let title_dark = (0..30usize)
+        .flat_map(|y| (0..w as usize).map(move |x| (x, y)))
+        .filter(|&(x, y)| rgb[(y * w as usize + x) * 3] < 100)
+        .count();
+    assert!(
+        title_dark > 200,
+        "{title_dark} dark pixels in the title rows"
+    );
+    let out = soma(&d, &["plot", "result", "--format", "png", "-O", "."]);
+    assert!(out.contains("wrote ./energy.png: PNG plot"), "{out}");
+    assert_eq!(decode(&d.join("energy.png")).0, 900);
+}
+
+#[test]
 fn plot_columns() {
     let d = work("plot-columns");
     insta::assert_snapshot!(soma(

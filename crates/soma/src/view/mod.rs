@@ -4,6 +4,7 @@
 //! [`Motion`] of a [`Model`] (a pose is a motion of one frame), through its [`Scene`]: each
 //! body's ellipsoid of equal inertia and the sticks of a stick figure at each frame.
 
+pub mod glyph_backend;
 pub mod html;
 pub mod plot;
 pub mod raster;

@@ -5,7 +5,8 @@
 
 use super::results::{ResultsFolder, Table};
 use super::ViewError;
-use crate::simulate::output::{render, time_range, Panel};
+use crate::simulate::output::{draw_panels, render, time_range, Panel, PANEL_HEIGHT, PLOT_WIDTH};
+use plotters::prelude::IntoDrawingArea;
 
 /// A quantity to plot.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -297,13 +298,13 @@ fn column_panels<'a>(
     Ok((panels.into_iter().map(|(_, p)| p).collect(), t))
 }
 
-/// The SVG text of a plot of a results folder: a quantity, or chosen columns (of the
-/// quantity's file when both are given, of any CSV file of the folder otherwise).
-pub fn plot_svg(
+/// The panels and the time range of a plot: a quantity, or chosen columns (of the quantity's
+/// file when both are given, of any CSV file of the folder otherwise); energy by default.
+fn plot_panels(
     folder: &ResultsFolder,
     quantity: Option<Quantity>,
     columns: Option<&[String]>,
-) -> Result<String, ViewError> {
+) -> Result<(Vec<Panel>, (f64, f64)), ViewError> {
     let (panels, t) = match (quantity, columns) {
         (q, Some(cols)) => {
             let files: Vec<&str> = match q {
@@ -316,8 +317,40 @@ pub fn plot_svg(
         (None, None) => quantity_panels(folder, Quantity::Energy)?,
     };
     let time = time_of(t)?;
-    let x_range = time_range(time.first().copied(), time.last().copied());
+    Ok((
+        panels,
+        time_range(time.first().copied(), time.last().copied()),
+    ))
+}
+
+/// The SVG text of a plot of a results folder (see [`plot_png`] for the same as PNG).
+pub fn plot_svg(
+    folder: &ResultsFolder,
+    quantity: Option<Quantity>,
+    columns: Option<&[String]>,
+) -> Result<String, ViewError> {
+    let (panels, x_range) = plot_panels(folder, quantity, columns)?;
     render(x_range, &panels).map_err(ViewError::Plot)
+}
+
+/// The PNG bytes of a plot of a results folder: the same panels and layout as [`plot_svg`],
+/// drawn into a bitmap (text in the embedded DejaVu Sans).
+pub fn plot_png(
+    folder: &ResultsFolder,
+    quantity: Option<Quantity>,
+    columns: Option<&[String]>,
+) -> Result<Vec<u8>, ViewError> {
+    let (panels, x_range) = plot_panels(folder, quantity, columns)?;
+    let (w, h) = (PLOT_WIDTH, PANEL_HEIGHT * panels.len().max(1) as u32);
+    let mut buf = vec![255u8; (w * h * 3) as usize];
+    {
+        let backend =
+            super::glyph_backend::GlyphBackend::new(&mut buf, (w, h)).map_err(ViewError::Plot)?;
+        let root = backend.into_drawing_area();
+        draw_panels(&root, x_range, &panels).map_err(ViewError::Plot)?;
+        root.present().map_err(|e| ViewError::Plot(e.to_string()))?;
+    }
+    super::raster::encode_png(w, h, &buf)
 }
 
 #[cfg(test)]
