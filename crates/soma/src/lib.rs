@@ -23,4 +23,5 @@ pub mod spatial;
 pub(crate) mod test_util;
 pub mod topology;
 pub mod units;
+pub mod view;
 pub mod whole_body;
