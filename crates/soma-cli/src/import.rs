@@ -49,7 +49,7 @@ pub struct MotionArgs {
 }
 
 impl MotionArgs {
-    fn options(&self) -> Result<ImportOptions, CliError> {
+    pub(crate) fn options(&self) -> Result<ImportOptions, CliError> {
         let bvh_axes = BvhAxes::parse(&self.bvh_up, &self.bvh_forward).ok_or_else(|| {
             CliError(format!(
                 "--bvh-up {} --bvh-forward {}: each must be one of x, y, z, -x, -y, -z, and they must be different axes",

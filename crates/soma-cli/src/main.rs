@@ -279,6 +279,11 @@ enum Command {
         /// A results folder of `soma simulate`.
         #[arg(long)]
         result: Option<String>,
+        /// An imported motion: OpenSim .mot/.sto or BVH (docs/motion-import.md).
+        #[arg(long)]
+        motion: Option<String>,
+        #[command(flatten)]
+        motion_args: import::MotionArgs,
         /// The HTML page to write (atomically) [default: view.html, unless only --png is given].
         #[arg(short = 'o', long)]
         output: Option<String>,
@@ -523,6 +528,8 @@ fn run(command: Command) -> Result<(String, u8), CliError> {
             model,
             pose,
             result,
+            motion,
+            motion_args,
             output,
             png,
             style,
@@ -534,6 +541,7 @@ fn run(command: Command) -> Result<(String, u8), CliError> {
             model,
             pose,
             result,
+            motion: motion.map(|m| (m, motion_args)),
             output,
             png,
             style,

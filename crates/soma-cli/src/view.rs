@@ -41,6 +41,8 @@ pub struct ViewArgs {
     pub model: Option<String>,
     pub pose: Option<String>,
     pub result: Option<String>,
+    /// An imported motion file and how to read it.
+    pub motion: Option<(String, crate::import::MotionArgs)>,
     pub output: Option<String>,
     pub png: Option<String>,
     pub style: StyleArg,
@@ -52,6 +54,16 @@ pub struct ViewArgs {
 
 /// The motion to show and a line saying what it is.
 fn motion(args: &ViewArgs) -> Result<(Model, Motion), CliError> {
+    if let Some((file, how)) = &args.motion {
+        if args.pose.is_some() || args.result.is_some() {
+            return Err(CliError(
+                "give one of --pose, --result and --motion, not more".into(),
+            ));
+        }
+        let m = crate::resolve_model(args.model.as_deref().unwrap_or(DEFAULT_MODEL))?;
+        let motion = soma::io::import::load_motion(&m, Path::new(file), &how.options()?)?;
+        return Ok((m, motion));
+    }
     match (&args.pose, &args.result) {
         (Some(_), Some(_)) => Err(CliError("give either --pose or --result, not both".into())),
         (Some(file), None) => {

@@ -524,3 +524,64 @@ bad!(
     "-O",
     "."
 );
+
+#[test]
+fn view_imported_bvh_motion() {
+    // The CMU-like BVH fixture (T-pose, inches): arms out sideways, so the figure is wider
+    // than in the reference posture, and the page carries its frames.
+    let d = work("bvh");
+    let bvh = fixtures().join("motion/cmu-like.bvh");
+    std::fs::copy(bvh, d.join("walk.bvh")).unwrap();
+    insta::assert_snapshot!(soma(
+        &d,
+        &[
+            "view",
+            "--motion",
+            "walk.bvh",
+            "--scale",
+            "0.056444",
+            "--png",
+            "walk.png",
+            "-o",
+            "walk.html",
+            "--width",
+            "400",
+            "--height",
+            "400"
+        ]
+    ));
+    let (w, h, rgb) = decode(&d.join("walk.png"));
+    let (x0, y0, x1, y1, n) = body_box(w, h, &rgb);
+    assert!(n > 5_000, "{n} body pixels");
+    assert!(
+        x1 - x0 > (y1 - y0) * 3 / 4,
+        "arms out: {}x{}",
+        x1 - x0,
+        y1 - y0
+    );
+    let page = std::fs::read_to_string(d.join("walk.html")).unwrap();
+    assert!(page.contains("walk.bvh"));
+    no_leftovers(&d);
+}
+
+#[test]
+fn err_view_motion_with_pose() {
+    let d = work("motion-pose");
+    std::fs::copy(fixtures().join("motion/elbow.mot"), d.join("elbow.mot")).unwrap();
+    insta::assert_snapshot!(soma(
+        &d,
+        &["view", "--motion", "elbow.mot", "--pose", "pose.toml"]
+    ));
+}
+
+#[test]
+fn err_view_motion_truncated() {
+    let d = work("motion-bad");
+    std::fs::write(
+        d.join("bad.mot"),
+        "version=1\nnRows=2\nnColumns=2\nendheader\ntime\tx\n0\t1\n",
+    )
+    .unwrap();
+    insta::assert_snapshot!(soma(&d, &["view", "--motion", "bad.mot"]));
+    assert!(!d.join("view.html").exists());
+}
