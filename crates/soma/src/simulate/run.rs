@@ -247,11 +247,12 @@ pub fn run<R: Recorder>(
                     t = t_new;
                     x.copy_from_slice(&stages.x_new);
                     steps += 1;
-                    let before = x.clone();
-                    sys.normalize(&mut x);
-                    sys.apply_drivers_to_state(t, &mut x);
-                    if x != before {
-                        // The projection changed the state: k1 must be evaluated afresh.
+                    // First same as last: the last stage is ẋ at the new state, unless the
+                    // quaternions have drifted from unit length (the dynamics normalize them
+                    // anyway): then they are renormalized and k1 is evaluated afresh. The driven
+                    // coordinates are integrated from their prescribed accelerations (within
+                    // the tolerances) and set exactly at each output.
+                    if sys.normalize_if_drifted(&mut x, 1e-9) {
                         evaluations += 1;
                         if let Err(e) = sys.rhs(t, &x, stages_k0(&mut stages)) {
                             return Ok(Outcome::Failed { at: last, error: e });

@@ -256,6 +256,20 @@ impl<'a> System<'a> {
         }
     }
 
+    /// Renormalize the quaternions when one of them is further than `tol` from unit length;
+    /// true if it did.
+    pub fn normalize_if_drifted(&self, x: &mut [f64], tol: f64) -> bool {
+        let drifted = (0..self.model.len()).any(|i| {
+            let o = 3 + 4 * i;
+            let n2 = x[o] * x[o] + x[o + 1] * x[o + 1] + x[o + 2] * x[o + 2] + x[o + 3] * x[o + 3];
+            (n2 - 1.0).abs() > tol
+        });
+        if drifted {
+            self.normalize(x);
+        }
+        drifted
+    }
+
     /// Unpack a state vector into `self.cfg` and `self.y`.
     pub(crate) fn unpack(&mut self, x: &[f64]) {
         let n = self.model.len();
