@@ -7,152 +7,182 @@ use crate::kinematics::Configuration;
 use crate::model::Model;
 
 use crate::kinematics::update_positions;
-use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3};
+use nalgebra::{DMatrix, Matrix3, Vector3};
+use std::ops::Range;
 
-/// The mass matrix M(q) (3N+3 square, in the order of the speeds), into `ws.M`. Allocates
-/// nothing.
+/// The mass matrix M(q) (3N+3 square, in the order of the speeds), into `ws.M`; every entry is
+/// written. Allocates nothing.
+///
+/// Each joint's speeds are a rotation about Ok with the axes a_m, the columns of A = S_0J (of
+/// R for a body attached to R); the root adds the translation of O1. With the composite body
+/// Ck (Bk and everything outboard of it) of mass m, first moment h_p = m (G - Ok) and
+/// rotational inertia I_p about Ok, a unit rate about a_m gives Ck the momentum
+/// (H_p, L) = (I_p a_m, a_m × h_p). Then, in R components:
+/// - the diagonal block is Aᵀ I_p A;
+/// - the translation rows are the columns L of F = [a_m × h_p];
+/// - an inboard joint j (axes A_j, centre Oj) gets the moment about Oj,
+///   A_jᵀ (N + (Ok - Oj) × F) with N = I_p A;
+/// - the translation block is the total mass times U.
+///
+/// The composite inertias are accumulated about O1, not O, so that the parallel-axis terms
+/// stay the size of the body wherever it is in R.
 pub fn mass_matrix_crba<'w>(
     model: &Model,
     cfg: &Configuration,
     ws: &'w mut Workspace,
-) -> Result<&'w nalgebra::DMatrix<f64>, DynamicsError> {
+) -> Result<&'w DMatrix<f64>, DynamicsError> {
     cfg.validate(model)?;
-    let n = model.len();
     update_positions(model, cfg, &mut ws.kin);
-    // Composite inertias about O in R, compact (m, h = m c, I_O): they add directly.
-    for (i, b) in model.bodies().iter().enumerate() {
-        let kin = &ws.kin;
-        let S = kin.S_0K[i];
-        let c = kin.p_OGk_0[i];
-        let cx = c.cross_matrix();
-        ws.Ic_m[i] = b.mass;
-        ws.Ic_h[i] = c * b.mass;
-        // Huston (10.52) in R: I_O = I_G + m (|c|² U - c cᵀ) = I_G - m [c×]².
-        ws.Ic_I[i] = S * b.I_Gk_K.matrix * S.transpose() - cx * cx * b.mass;
+    let Workspace {
+        kin,
+        Ic_m,
+        Ic_h,
+        Ic_I,
+        M,
+        M_zeros,
+        M_zeros_lower,
+        ..
+    } = ws;
+    let bodies = model.bodies();
+    let p1 = cfg.p_OO1_0;
+    // Each body alone: mass, first moment about O1 and, Huston (10.52) in R, the inertia
+    // about O1: I = S_0K I_G Sᵀ_0K - m [c×]², c = G - O1.
+    for (i, b) in bodies.iter().enumerate() {
+        let c = kin.p_OGk_0[i] - p1;
+        Ic_m[i] = b.mass;
+        Ic_h[i] = c * b.mass;
+        Ic_I[i] = congruence(&kin.S_0K[i], &b.I_Gk_K.matrix) + parallel_axis(b.mass, &c);
     }
-    for i in (0..n).rev() {
-        let l = model.bodies()[i].lower;
-        if l > 0 {
-            let (m, h, ii) = (ws.Ic_m[i], ws.Ic_h[i], ws.Ic_I[i]);
-            ws.Ic_m[l - 1] += m;
-            ws.Ic_h[l - 1] += h;
-            ws.Ic_I[l - 1] += ii;
+    // The entries that are zero for every q; all of them if the workspace was made for
+    // another tree.
+    let lower = model.topology().lower_body_array();
+    let m = M.as_mut_slice();
+    if M_zeros_lower.as_slice() == lower {
+        for r in M_zeros.iter() {
+            m[r.clone()].fill(0.0);
         }
+    } else {
+        m.fill(0.0);
     }
-    let dof = 3 * n + 3;
-    let kin = &ws.kin;
-    let m = ws.M.as_mut_slice();
-    m.fill(0.0);
-    // Column-major: element (r, c) at c * dof + r. Writes a block and its transpose.
-    fn put(
-        m: &mut [f64],
-        dof: usize,
-        (r0, c0): (usize, usize),
-        (rows, cols): (usize, usize),
-        at: impl Fn(usize, usize) -> f64,
-    ) {
-        for c in 0..cols {
-            for r in 0..rows {
-                let v = at(r, c);
-                m[(c0 + c) * dof + r0 + r] = v;
-                m[(r0 + r) * dof + c0 + c] = v;
-            }
-        }
-    }
-    // The spatial force F = Ic s of a unit motion s = [a; p × a] (a rotation about the axis a
-    // through the point p): [I_O a + h × v; m v - h × a] with v = p × a.
-    let force = |i: usize, a: &Vector3<f64>, p: &Vector3<f64>| -> (Vector3<f64>, Vector3<f64>) {
-        let v = p.cross(a);
-        let h = ws.Ic_h[i];
-        (ws.Ic_I[i] * a + h.cross(&v), v * ws.Ic_m[i] - h.cross(a))
-    };
-    // The projection on a joint's motion subspace: for the axes A (columns) through p,
-    // s·F = a · (F_ang + F_lin × p).
-    let project = |a: &Matrix3<f64>,
-                   p: &Vector3<f64>,
-                   f: &(Vector3<f64>, Vector3<f64>)|
-     -> Vector3<f64> { a.transpose() * (f.0 + f.1.cross(p)) };
     let ident = Matrix3::identity();
-    let axes = |i: usize| -> Matrix3<f64> {
-        let l = model.bodies()[i].lower;
+    let mut total = 0.0;
+    for i in (0..bodies.len()).rev() {
+        // Ic_*[i] now holds the composite body Ci (all of its outboard bodies were added).
+        let (mass, h, I) = (Ic_m[i], Ic_h[i], Ic_I[i]);
+        let l = bodies[i].lower;
         if l == 0 {
-            ident
+            total += mass;
         } else {
-            kin.S_0K[l - 1]
+            Ic_m[l - 1] += mass;
+            Ic_h[l - 1] += h;
+            Ic_I[l - 1] += I;
         }
-    };
-    let p1 = kin.p_OOk_0[0];
-    for i in (0..n).rev() {
-        let b = &model.bodies()[i];
-        if b.lower == 0 {
-            // The root: translations [0; e_k] then rotations about O1.
-            let mut blk = Matrix6::zeros();
-            for k in 0..6 {
-                let f = if k < 3 {
-                    let mut e = Vector3::zeros();
-                    e[k] = 1.0;
-                    (ws.Ic_h[i].cross(&e), e * ws.Ic_m[i])
-                } else {
-                    let mut e = Vector3::zeros();
-                    e[k - 3] = 1.0;
-                    force(i, &e, &p1)
-                };
-                for r in 0..3 {
-                    blk[(r, k)] = f.1[r];
-                }
-                let rot = project(&ident, &p1, &f);
-                for r in 0..3 {
-                    blk[(3 + r, k)] = rot[r];
-                }
-            }
-            put(m, dof, (0, 0), (6, 6), |r, c| {
-                0.5 * (blk[(r, c)] + blk[(c, r)])
-            });
-            continue;
-        }
-        let a = axes(i);
-        let p = kin.p_OOk_0[i];
-        let f = [
-            force(i, &a.column(0).into_owned(), &p),
-            force(i, &a.column(1).into_owned(), &p),
-            force(i, &a.column(2).into_owned(), &p),
-        ];
-        let r = 3 * i + 3;
-        let cols = [
-            project(&a, &p, &f[0]),
-            project(&a, &p, &f[1]),
-            project(&a, &p, &f[2]),
-        ];
-        put(m, dof, (r, r), (3, 3), |x, c| {
-            0.5 * (cols[c][x] + cols[x][c])
-        });
-        let mut j = b.lower;
+        let a = if l == 0 { &ident } else { &kin.S_0K[l - 1] };
+        let p = kin.p_OOk_0[i] - p1;
+        // About Oi: I_p = I - 2 (g·p) U + g pᵀ + p gᵀ with g = h - m p / 2.
+        let g = h - p * (0.5 * mass);
+        let I_p = I - Matrix3::from_diagonal_element(2.0 * g.dot(&p))
+            + g * p.transpose()
+            + p * g.transpose();
+        let h_p = h - p * mass;
+        let N = I_p * a;
+        let F = Matrix3::from_columns(&[
+            a.column(0).cross(&h_p),
+            a.column(1).cross(&h_p),
+            a.column(2).cross(&h_p),
+        ]);
+        let col = 3 * i + 3;
+        let D = a.tr_mul(&N);
+        // Exactly symmetric: the upper triangle, mirrored.
+        let D = Matrix3::new(
+            D[(0, 0)],
+            D[(0, 1)],
+            D[(0, 2)],
+            D[(0, 1)],
+            D[(1, 1)],
+            D[(1, 2)],
+            D[(0, 2)],
+            D[(1, 2)],
+            D[(2, 2)],
+        );
+        M.fixed_view_mut::<3, 3>(col, col).copy_from(&D);
+        put_pair(M, 0, col, &F);
+        let mut j = l;
         while j != 0 {
-            let jb = &model.bodies()[j - 1];
-            if jb.lower == 0 {
-                let mut blk = SMatrix::<f64, 6, 3>::zeros();
-                for (c, fc) in f.iter().enumerate() {
-                    let rot = project(&ident, &p1, fc);
-                    for x in 0..3 {
-                        blk[(x, c)] = fc.1[x];
-                        blk[(3 + x, c)] = rot[x];
-                    }
-                }
-                put(m, dof, (0, r), (6, 3), |x, c| blk[(x, c)]);
+            let jj = j - 1;
+            let lj = bodies[jj].lower;
+            let d = kin.p_OOk_0[i] - kin.p_OOk_0[jj];
+            let X = N + Matrix3::from_columns(&[
+                d.cross(&F.column(0)),
+                d.cross(&F.column(1)),
+                d.cross(&F.column(2)),
+            ]);
+            let B = if lj == 0 {
+                X
             } else {
-                let aj = axes(j - 1);
-                let pj = kin.p_OOk_0[j - 1];
-                let cols = [
-                    project(&aj, &pj, &f[0]),
-                    project(&aj, &pj, &f[1]),
-                    project(&aj, &pj, &f[2]),
-                ];
-                put(m, dof, (3 * (j - 1) + 3, r), (3, 3), |x, c| cols[c][x]);
-            }
-            j = jb.lower;
+                kin.S_0K[lj - 1].tr_mul(&X)
+            };
+            put_pair(M, 3 * jj + 3, col, &B);
+            j = lj;
         }
     }
+    M.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&Matrix3::from_diagonal_element(total));
     Ok(&ws.M)
+}
+
+/// S I Sᵀ for a symmetric I, exactly symmetric.
+fn congruence(S: &Matrix3<f64>, I: &Matrix3<f64>) -> Matrix3<f64> {
+    let T = S * I;
+    let e = |r: usize, c: usize| T.row(r).dot(&S.row(c));
+    let (xy, xz, yz) = (e(0, 1), e(0, 2), e(1, 2));
+    Matrix3::new(e(0, 0), xy, xz, xy, e(1, 1), yz, xz, yz, e(2, 2))
+}
+
+/// m (|c|² U - c cᵀ) = -m [c×]²: the inertia about a point of a mass m at c from it.
+fn parallel_axis(m: f64, c: &Vector3<f64>) -> Matrix3<f64> {
+    let mc = c * m;
+    Matrix3::from_diagonal_element(mc.dot(c)) - mc * c.transpose()
+}
+
+/// Writes the 3 x 3 block `b` at (`row`, `col`) of M and its transpose at (`col`, `row`).
+fn put_pair(M: &mut DMatrix<f64>, row: usize, col: usize, b: &Matrix3<f64>) {
+    M.fixed_view_mut::<3, 3>(row, col).copy_from(b);
+    M.fixed_view_mut::<3, 3>(col, row).tr_copy_from(b);
+}
+
+/// The entries of the mass matrix that are zero whatever the configuration, as ranges of its
+/// column-major storage: the speed pairs of two bodies neither of which is on the other's
+/// chain to R. `lower` is the lower body array.
+pub(crate) fn structural_zeros(lower: &[usize]) -> Vec<Range<usize>> {
+    let n = lower.len();
+    let dof = 3 * n + 3;
+    // Is body index a on the chain of body index b (a = b included)?
+    let on_chain = |a: usize, b: usize| {
+        let mut k = b + 1;
+        while k > a + 1 {
+            k = lower[k - 1];
+        }
+        k == a + 1
+    };
+    let mut out = Vec::new();
+    for i in 0..n {
+        for c in 3 * i + 3..3 * i + 6 {
+            let mut run: Option<usize> = None;
+            for k in 0..=n {
+                let zero = k < n && !on_chain(k, i) && !on_chain(i, k);
+                match (zero, run) {
+                    (true, None) => run = Some(k),
+                    (false, Some(s)) => {
+                        out.push(c * dof + 3 * s + 3..c * dof + 3 * k + 3);
+                        run = None;
+                    }
+                    _ => {}
+                }
+            }
+        }
+    }
+    out
 }
 
 /// The nonlinear effects C(q, y) - F_gravity - F_external: inverse dynamics with ẏ = 0, into

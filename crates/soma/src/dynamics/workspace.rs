@@ -41,6 +41,10 @@ pub struct Workspace {
     pub(crate) Ic_I: Vec<Matrix3<f64>>,
     /// The mass matrix M (3N+3 square), from the last [`super::mass_matrix_crba`] or Kane.
     pub M: DMatrix<f64>,
+    /// The entries of M that are zero for every configuration (ranges of its column-major
+    /// storage), and the lower body array they were made for.
+    pub(crate) M_zeros: Vec<std::ops::Range<usize>>,
+    pub(crate) M_zeros_lower: Vec<usize>,
     /// A vector of generalized forces: the last result of [`super::inverse_dynamics`] or
     /// [`super::nonlinear_effects`].
     pub tau: DVector<f64>,
@@ -74,6 +78,8 @@ impl Workspace {
             Ic_h: vec![Vector3::zeros(); n],
             Ic_I: vec![Matrix3::zeros(); n],
             M: DMatrix::zeros(dof, dof),
+            M_zeros: super::crba::structural_zeros(model.topology().lower_body_array()),
+            M_zeros_lower: model.topology().lower_body_array().to_vec(),
             tau: DVector::zeros(dof),
             ydot: DVector::zeros(dof),
             L: DMatrix::zeros(dof, dof),
