@@ -484,11 +484,6 @@ pub fn quaternion_from_angles(
 /// # Errors
 /// [`RotationError::NotARotation`], saying which rule failed and by how much.
 pub fn check_rotation_matrix(s: &Matrix3<f64>) -> Result<(), RotationError> {
-    if let Some(bad) = s.iter().find(|x| !x.is_finite()) {
-        return Err(RotationError::NotARotation {
-            reason: format!("it has a non-finite entry ({bad})"),
-        });
-    }
     // The six distinct entries of SᵀS - I (column norms and dot products), without forming
     // the product: this check runs on every dynamics call.
     let (c0, c1, c2) = (s.column(0), s.column(1), s.column(2));
@@ -502,20 +497,20 @@ pub fn check_rotation_matrix(s: &Matrix3<f64>) -> Result<(), RotationError> {
     ]
     .into_iter()
     .fold(0.0, f64::max);
-    if defect > ORTHONORMALITY_TOLERANCE {
-        return Err(RotationError::NotARotation {
-            reason: format!(
-                "its columns are not orthonormal (largest entry of SᵀS − I is {defect:e})"
-            ),
-        });
-    }
     let det = c0.dot(&c1.cross(&c2));
-    if (det - 1.0).abs() > ORTHONORMALITY_TOLERANCE {
-        return Err(RotationError::NotARotation {
-            reason: format!("its determinant is {det}, not +1 (a reflection?)"),
-        });
+    // A non-finite entry makes det NaN or a column norm infinite, so this one test passes only
+    // finite rotations; the reason is worked out after.
+    if defect <= ORTHONORMALITY_TOLERANCE && (det - 1.0).abs() <= ORTHONORMALITY_TOLERANCE {
+        return Ok(());
     }
-    Ok(())
+    let reason = if let Some(bad) = s.iter().find(|x| !x.is_finite()) {
+        format!("it has a non-finite entry ({bad})")
+    } else if defect > ORTHONORMALITY_TOLERANCE {
+        format!("its columns are not orthonormal (largest entry of SᵀS − I is {defect:e})")
+    } else {
+        format!("its determinant is {det}, not +1 (a reflection?)")
+    };
+    Err(RotationError::NotARotation { reason })
 }
 
 /// The unit quaternion `q_JK` of a transformation matrix `S_JK` (checked first), such that

@@ -56,6 +56,7 @@ pub fn mass_matrix_crba<'w>(
     // The entries that are zero for every q; all of them if the workspace was made for
     // another tree.
     let lower = model.topology().lower_body_array();
+    let dof = M.nrows();
     let m = M.as_mut_slice();
     if M_zeros_lower.as_slice() == lower {
         for r in M_zeros.iter() {
@@ -92,21 +93,13 @@ pub fn mass_matrix_crba<'w>(
             a.column(2).cross(&h_p),
         ]);
         let col = 3 * i + 3;
-        let D = a.tr_mul(&N);
-        // Exactly symmetric: the upper triangle, mirrored.
-        let D = Matrix3::new(
-            D[(0, 0)],
-            D[(0, 1)],
-            D[(0, 2)],
-            D[(0, 1)],
-            D[(1, 1)],
-            D[(1, 2)],
-            D[(0, 2)],
-            D[(1, 2)],
-            D[(2, 2)],
-        );
-        M.fixed_view_mut::<3, 3>(col, col).copy_from(&D);
-        put_pair(M, 0, col, &F);
+        // The diagonal block, exactly symmetric: the upper triangle, mirrored.
+        let D = |r: usize, c: usize| a.column(r).dot(&N.column(c));
+        let (xy, xz, yz) = (D(0, 1), D(0, 2), D(1, 2));
+        put_column(m, dof, col, col, [D(0, 0), xy, xz]);
+        put_column(m, dof, col, col + 1, [xy, D(1, 1), yz]);
+        put_column(m, dof, col, col + 2, [xz, yz, D(2, 2)]);
+        put_pair(m, dof, 0, col, &F);
         let mut j = l;
         while j != 0 {
             let jj = j - 1;
@@ -122,12 +115,13 @@ pub fn mass_matrix_crba<'w>(
             } else {
                 kin.S_0K[lj - 1].tr_mul(&X)
             };
-            put_pair(M, 3 * jj + 3, col, &B);
+            put_pair(m, dof, 3 * jj + 3, col, &B);
             j = lj;
         }
     }
-    M.fixed_view_mut::<3, 3>(0, 0)
-        .copy_from(&Matrix3::from_diagonal_element(total));
+    put_column(m, dof, 0, 0, [total, 0.0, 0.0]);
+    put_column(m, dof, 0, 1, [0.0, total, 0.0]);
+    put_column(m, dof, 0, 2, [0.0, 0.0, total]);
     Ok(&ws.M)
 }
 
@@ -145,10 +139,20 @@ fn parallel_axis(m: f64, c: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::from_diagonal_element(mc.dot(c)) - mc * c.transpose()
 }
 
+/// Writes `v` into rows `row..row + 3` of column `col` of M (column-major, `dof` rows).
+#[inline(always)]
+fn put_column(m: &mut [f64], dof: usize, row: usize, col: usize, v: [f64; 3]) {
+    let at = col * dof + row;
+    m[at..at + 3].copy_from_slice(&v);
+}
+
 /// Writes the 3 x 3 block `b` at (`row`, `col`) of M and its transpose at (`col`, `row`).
-fn put_pair(M: &mut DMatrix<f64>, row: usize, col: usize, b: &Matrix3<f64>) {
-    M.fixed_view_mut::<3, 3>(row, col).copy_from(b);
-    M.fixed_view_mut::<3, 3>(col, row).tr_copy_from(b);
+#[inline(always)]
+fn put_pair(m: &mut [f64], dof: usize, row: usize, col: usize, b: &Matrix3<f64>) {
+    for c in 0..3 {
+        put_column(m, dof, row, col + c, [b[(0, c)], b[(1, c)], b[(2, c)]]);
+        put_column(m, dof, col, row + c, [b[(c, 0)], b[(c, 1)], b[(c, 2)]]);
+    }
 }
 
 /// The entries of the mass matrix that are zero whatever the configuration, as ranges of its

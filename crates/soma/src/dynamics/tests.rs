@@ -127,6 +127,52 @@ fn mass_matrix_columns_from_inverse_dynamics() {
 }
 
 #[test]
+fn mass_matrix_overwrites_every_entry() {
+    // The CRBA zeroes only the entries that are zero for every configuration: whatever was in
+    // ws.M before (here NaN), the result is the same as from a fresh workspace.
+    let m = male();
+    let mut rng = Lcg(11);
+    let (cfg, _) = random_state(&m, &mut rng);
+    let fresh = mass_matrix_crba(&m, &cfg, &mut Workspace::new(&m))
+        .unwrap()
+        .clone();
+    let mut ws = Workspace::new(&m);
+    ws.M.fill(f64::NAN);
+    let mm = mass_matrix_crba(&m, &cfg, &mut ws).unwrap();
+    assert_eq!(mm, &fresh);
+    // Body 6 (the left hand) and body 9 (the upper right arm) share no chain: zero block.
+    assert!(mm.view((18, 27), (3, 3)).iter().all(|x| *x == 0.0));
+}
+
+#[test]
+fn mass_matrix_of_another_tree_with_the_same_body_count() {
+    // A workspace made for the human tree, used on a chain of the same 17 bodies: the zero
+    // pattern of the tree does not apply, and the result matches the chain's own workspace
+    // and Kane's equations.
+    let human = male();
+    let bodies: Vec<_> = human
+        .bodies()
+        .iter()
+        .map(|b| crate::model::Body {
+            lower: b.number - 1,
+            ..b.clone()
+        })
+        .collect();
+    let chain = Model::new(crate::model::ModelInfo::default(), bodies).unwrap();
+    let mut rng = Lcg(12);
+    let mut other = Workspace::new(&human);
+    let mut own = Workspace::new(&chain);
+    for _ in 0..20 {
+        let (cfg, y) = random_state(&chain, &mut rng);
+        let a = mass_matrix_crba(&chain, &cfg, &mut other).unwrap().clone();
+        let b = mass_matrix_crba(&chain, &cfg, &mut own).unwrap().clone();
+        assert_eq!(a, b);
+        let k = kane(&chain, &cfg, &y, &Forces::default(), &mut own).unwrap();
+        assert!(rel(&k.M, &a) <= 1e-12, "{:e}", rel(&k.M, &a));
+    }
+}
+
+#[test]
 fn kinetic_energy_from_mass_matrix() {
     let m = male();
     let mut ws = Workspace::new(&m);
