@@ -8,10 +8,9 @@ use crate::model::Model;
 
 use crate::kinematics::update_positions;
 use nalgebra::{DMatrix, Matrix3, Vector3};
-use std::ops::Range;
 
-/// The mass matrix M(q) (3N+3 square, in the order of the speeds), into `ws.M`; every entry is
-/// written. Allocates nothing.
+/// The mass matrix M(q) (3N+3 square, in the order of the speeds), into `ws.M`. Allocates
+/// nothing.
 ///
 /// Each joint's speeds are a rotation about Ok with the axes a_m, the columns of A = S_0J (of
 /// R for a body attached to R); the root adds the translation of O1. With the composite body
@@ -39,8 +38,6 @@ pub fn mass_matrix_crba<'w>(
         Ic_h,
         Ic_I,
         M,
-        M_zeros,
-        M_zeros_lower,
         ..
     } = ws;
     let bodies = model.bodies();
@@ -53,18 +50,16 @@ pub fn mass_matrix_crba<'w>(
         Ic_h[i] = c * b.mass;
         Ic_I[i] = congruence(&kin.S_0K[i], &b.I_Gk_K.matrix) + parallel_axis(b.mass, &c);
     }
-    // The entries that are zero for every q; all of them if the workspace was made for
-    // another tree.
+    // Only the entries of this tree's ancestor pairs are written below; the others are zero
+    // already unless M was last computed for another tree.
     let lower = model.topology().lower_body_array();
-    let dof = M.nrows();
-    let m = M.as_mut_slice();
-    if M_zeros_lower.as_slice() == lower {
-        for r in M_zeros.iter() {
-            m[r.clone()].fill(0.0);
-        }
-    } else {
-        m.fill(0.0);
+    if M.tree != lower {
+        M.matrix.fill(0.0);
+        M.tree.clear();
+        M.tree.extend_from_slice(lower);
     }
+    let dof = M.matrix.nrows();
+    let m = M.matrix.as_mut_slice();
     let ident = Matrix3::identity();
     let mut total = 0.0;
     for i in (0..bodies.len()).rev() {
@@ -122,7 +117,7 @@ pub fn mass_matrix_crba<'w>(
     put_column(m, dof, 0, 0, [total, 0.0, 0.0]);
     put_column(m, dof, 0, 1, [0.0, total, 0.0]);
     put_column(m, dof, 0, 2, [0.0, 0.0, total]);
-    Ok(&ws.M)
+    Ok(&ws.M.matrix)
 }
 
 /// S I Sᵀ for a symmetric I, exactly symmetric.
@@ -153,40 +148,6 @@ fn put_pair(m: &mut [f64], dof: usize, row: usize, col: usize, b: &Matrix3<f64>)
         put_column(m, dof, row, col + c, [b[(0, c)], b[(1, c)], b[(2, c)]]);
         put_column(m, dof, col, row + c, [b[(c, 0)], b[(c, 1)], b[(c, 2)]]);
     }
-}
-
-/// The entries of the mass matrix that are zero whatever the configuration, as ranges of its
-/// column-major storage: the speed pairs of two bodies neither of which is on the other's
-/// chain to R. `lower` is the lower body array.
-pub(crate) fn structural_zeros(lower: &[usize]) -> Vec<Range<usize>> {
-    let n = lower.len();
-    let dof = 3 * n + 3;
-    // Is body index a on the chain of body index b (a = b included)?
-    let on_chain = |a: usize, b: usize| {
-        let mut k = b + 1;
-        while k > a + 1 {
-            k = lower[k - 1];
-        }
-        k == a + 1
-    };
-    let mut out = Vec::new();
-    for i in 0..n {
-        for c in 3 * i + 3..3 * i + 6 {
-            let mut run: Option<usize> = None;
-            for k in 0..=n {
-                let zero = k < n && !on_chain(k, i) && !on_chain(i, k);
-                match (zero, run) {
-                    (true, None) => run = Some(k),
-                    (false, Some(s)) => {
-                        out.push(c * dof + 3 * s + 3..c * dof + 3 * k + 3);
-                        run = None;
-                    }
-                    _ => {}
-                }
-            }
-        }
-    }
-    out
 }
 
 /// The nonlinear effects C(q, y) - F_gravity - F_external: inverse dynamics with ẏ = 0, into
@@ -233,7 +194,7 @@ pub fn forward_dynamics_crba<'w>(
         ws.ydot[l] = 0.0;
     }
     // In-place Cholesky M = L Lᵀ (lower triangle of ws.L).
-    ws.L.copy_from(&ws.M);
+    ws.L.copy_from(&ws.M.matrix);
     let scale = (0..dof).map(|i| ws.M[(i, i)]).fold(0.0, f64::max);
     for j in start..dof {
         let mut d = ws.L[(j, j)];

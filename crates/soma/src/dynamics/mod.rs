@@ -34,7 +34,7 @@ pub use energy::{energy, power, Energy, Power};
 pub use kane::{kane, point_partial_velocity, KaneEquations};
 pub use passive::{add_passive_moments, rotation_vector, AngleLimits, JointProperties};
 pub use rnea::inverse_dynamics;
-pub use workspace::Workspace;
+pub use workspace::{MassMatrix, Workspace};
 
 use crate::kinematics::KinematicsError;
 use nalgebra::Vector3;

@@ -127,28 +127,11 @@ fn mass_matrix_columns_from_inverse_dynamics() {
 }
 
 #[test]
-fn mass_matrix_overwrites_every_entry() {
-    // The CRBA zeroes only the entries that are zero for every configuration: whatever was in
-    // ws.M before (here NaN), the result is the same as from a fresh workspace.
-    let m = male();
-    let mut rng = Lcg(11);
-    let (cfg, _) = random_state(&m, &mut rng);
-    let fresh = mass_matrix_crba(&m, &cfg, &mut Workspace::new(&m))
-        .unwrap()
-        .clone();
-    let mut ws = Workspace::new(&m);
-    ws.M.fill(f64::NAN);
-    let mm = mass_matrix_crba(&m, &cfg, &mut ws).unwrap();
-    assert_eq!(mm, &fresh);
-    // Body 6 (the left hand) and body 9 (the upper right arm) share no chain: zero block.
-    assert!(mm.view((18, 27), (3, 3)).iter().all(|x| *x == 0.0));
-}
-
-#[test]
 fn mass_matrix_of_another_tree_with_the_same_body_count() {
-    // A workspace made for the human tree, used on a chain of the same 17 bodies: the zero
-    // pattern of the tree does not apply, and the result matches the chain's own workspace
-    // and Kane's equations.
+    // The CRBA writes only the entries of ancestor pairs and leaves the others zero from the
+    // last call. One workspace used on the human tree, then on a chain of the same 17 bodies
+    // (every pair an ancestor pair), then on the human tree again: each result is the one
+    // from a fresh workspace, and the chain's matches Kane's equations.
     let human = male();
     let bodies: Vec<_> = human
         .bodies()
@@ -160,16 +143,24 @@ fn mass_matrix_of_another_tree_with_the_same_body_count() {
         .collect();
     let chain = Model::new(crate::model::ModelInfo::default(), bodies).unwrap();
     let mut rng = Lcg(12);
-    let mut other = Workspace::new(&human);
-    let mut own = Workspace::new(&chain);
-    for _ in 0..20 {
-        let (cfg, y) = random_state(&chain, &mut rng);
-        let a = mass_matrix_crba(&chain, &cfg, &mut other).unwrap().clone();
-        let b = mass_matrix_crba(&chain, &cfg, &mut own).unwrap().clone();
-        assert_eq!(a, b);
-        let k = kane(&chain, &cfg, &y, &Forces::default(), &mut own).unwrap();
-        assert!(rel(&k.M, &a) <= 1e-12, "{:e}", rel(&k.M, &a));
+    let mut ws = Workspace::new(&human);
+    for _ in 0..10 {
+        for model in [&human, &chain, &human] {
+            let (cfg, y) = random_state(model, &mut rng);
+            let fresh = mass_matrix_crba(model, &cfg, &mut Workspace::new(model))
+                .unwrap()
+                .clone();
+            let mm = mass_matrix_crba(model, &cfg, &mut ws).unwrap().clone();
+            assert_eq!(mm, fresh);
+            let k = kane(model, &cfg, &y, &Forces::default(), &mut ws).unwrap();
+            assert!(rel(&k.M, &mm) <= 1e-12, "{:e}", rel(&k.M, &mm));
+        }
     }
+    // Body 6 (the left hand) and body 9 (the upper right arm) share no chain: a zero block.
+    let (cfg, _) = random_state(&human, &mut rng);
+    let mm = mass_matrix_crba(&human, &cfg, &mut ws).unwrap();
+    assert!(mm.view((18, 27), (3, 3)).iter().all(|x| *x == 0.0));
+    assert!(mm.view((27, 18), (3, 3)).iter().all(|x| *x == 0.0));
 }
 
 #[test]

@@ -9,6 +9,25 @@ use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, SMatrix, Vector3, Vector6};
 /// 6 x 3 matrix: a spherical joint's motion subspace.
 pub type Matrix6x3 = SMatrix<f64, 6, 3>;
 
+/// The mass matrix as [`super::mass_matrix_crba`] leaves it, read-only outside this module
+/// (it dereferences to a `DMatrix<f64>`). Only the CRBA writes it, so the entries that are zero
+/// for every configuration of the tree it was last computed for (speed pairs of two bodies
+/// neither of which is on the other's chain to R) stay zero between calls and are not written
+/// again.
+#[derive(Debug, Clone)]
+pub struct MassMatrix {
+    pub(crate) matrix: DMatrix<f64>,
+    /// The lower body array whose structural zeros are zero in `matrix`.
+    pub(crate) tree: Vec<usize>,
+}
+
+impl std::ops::Deref for MassMatrix {
+    type Target = DMatrix<f64>;
+    fn deref(&self) -> &DMatrix<f64> {
+        &self.matrix
+    }
+}
+
 /// Everything the dynamics algorithms compute, preallocated: no algorithm allocates.
 #[derive(Debug, Clone)]
 pub struct Workspace {
@@ -39,12 +58,9 @@ pub struct Workspace {
     pub(crate) Ic_m: Vec<f64>,
     pub(crate) Ic_h: Vec<Vector3<f64>>,
     pub(crate) Ic_I: Vec<Matrix3<f64>>,
-    /// The mass matrix M (3N+3 square), from the last [`super::mass_matrix_crba`] or Kane.
-    pub M: DMatrix<f64>,
-    /// The entries of M that are zero for every configuration (ranges of its column-major
-    /// storage), and the lower body array they were made for.
-    pub(crate) M_zeros: Vec<std::ops::Range<usize>>,
-    pub(crate) M_zeros_lower: Vec<usize>,
+    /// The mass matrix M (3N+3 square) from the last [`super::mass_matrix_crba`]; read it as
+    /// a `DMatrix` (it dereferences to one).
+    pub M: MassMatrix,
     /// A vector of generalized forces: the last result of [`super::inverse_dynamics`] or
     /// [`super::nonlinear_effects`].
     pub tau: DVector<f64>,
@@ -77,9 +93,10 @@ impl Workspace {
             Ic_m: vec![0.0; n],
             Ic_h: vec![Vector3::zeros(); n],
             Ic_I: vec![Matrix3::zeros(); n],
-            M: DMatrix::zeros(dof, dof),
-            M_zeros: super::crba::structural_zeros(model.topology().lower_body_array()),
-            M_zeros_lower: model.topology().lower_body_array().to_vec(),
+            M: MassMatrix {
+                matrix: DMatrix::zeros(dof, dof),
+                tree: model.topology().lower_body_array().to_vec(),
+            },
             tau: DVector::zeros(dof),
             ydot: DVector::zeros(dof),
             L: DMatrix::zeros(dof, dof),
