@@ -53,8 +53,8 @@ pub struct Workspace {
     pub(crate) U: Vec<Matrix6x3>,
     pub(crate) Dinv: Vec<Matrix3<f64>>,
     pub(crate) u: Vec<Vector3<f64>>,
-    /// Composite inertias (CRBA), compact: mass, first moment h = m c about O, and the
-    /// rotational inertia about O, all in R.
+    /// Composite inertias (CRBA), compact: mass, first moment h = m (G - O1) about O1, and the
+    /// rotational inertia about O1, all in R components.
     pub(crate) Ic_m: Vec<f64>,
     pub(crate) Ic_h: Vec<Vector3<f64>>,
     pub(crate) Ic_I: Vec<Matrix3<f64>>,
