@@ -41,7 +41,7 @@ pub use passive::{
     JointProperties,
 };
 pub use rnea::inverse_dynamics;
-pub use workspace::Workspace;
+pub use workspace::{MassMatrix, Workspace};
 
 use crate::kinematics::KinematicsError;
 use nalgebra::Vector3;

@@ -127,6 +127,43 @@ fn mass_matrix_columns_from_inverse_dynamics() {
 }
 
 #[test]
+fn mass_matrix_of_another_tree_with_the_same_body_count() {
+    // The CRBA writes only the entries of ancestor pairs and leaves the others zero from the
+    // last call. One workspace used on the human tree, then on a chain of the same 17 bodies
+    // (every pair an ancestor pair), then on the human tree again: each result is the one
+    // from a fresh workspace, and the chain's matches Kane's equations.
+    let human = male();
+    let bodies: Vec<_> = human
+        .bodies()
+        .iter()
+        .map(|b| crate::model::Body {
+            lower: b.number - 1,
+            ..b.clone()
+        })
+        .collect();
+    let chain = Model::new(crate::model::ModelInfo::default(), bodies).unwrap();
+    let mut rng = Lcg(12);
+    let mut ws = Workspace::new(&human);
+    for _ in 0..10 {
+        for model in [&human, &chain, &human] {
+            let (cfg, y) = random_state(model, &mut rng);
+            let fresh = mass_matrix_crba(model, &cfg, &mut Workspace::new(model))
+                .unwrap()
+                .clone();
+            let mm = mass_matrix_crba(model, &cfg, &mut ws).unwrap().clone();
+            assert_eq!(mm, fresh);
+            let k = kane(model, &cfg, &y, &Forces::default(), &mut ws).unwrap();
+            assert!(rel(&k.M, &mm) <= 1e-12, "{:e}", rel(&k.M, &mm));
+        }
+    }
+    // Body 6 (the left hand) and body 9 (the upper right arm) share no chain: a zero block.
+    let (cfg, _) = random_state(&human, &mut rng);
+    let mm = mass_matrix_crba(&human, &cfg, &mut ws).unwrap();
+    assert!(mm.view((18, 27), (3, 3)).iter().all(|x| *x == 0.0));
+    assert!(mm.view((27, 18), (3, 3)).iter().all(|x| *x == 0.0));
+}
+
+#[test]
 fn kinetic_energy_from_mass_matrix() {
     let m = male();
     let mut ws = Workspace::new(&m);
