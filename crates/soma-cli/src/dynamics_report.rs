@@ -155,7 +155,13 @@ pub fn dynamics(
         "\nmass matrix M ({dof} x {dof}, rows in the order above):"
     );
     for r in 0..dof {
-        let row: Vec<String> = (0..dof).map(|c| format!("{:>9.4}", mass[(r, c)])).collect();
+        // Entries that print as zero are printed without a sign (rounding leaves some at -1e-18).
+        let row: Vec<String> = (0..dof)
+            .map(|c| {
+                let v = mass[(r, c)];
+                format!("{:>9.4}", if v.abs() < 5e-5 { 0.0 } else { v })
+            })
+            .collect();
         let _ = writeln!(s, "{}", row.join(" "));
     }
     Ok(s)
