@@ -2,34 +2,37 @@
 //! trajectory): smoothing, differentiation, then the recursive Newton-Euler algorithm at every
 //! sample (docs/motion-import.md).
 //!
-//! 1. The generalized coordinates q(t) of each sample (Huston Table 11.2: the root position,
-//!    m, and each joint's Bryant angles, rad), the angles unwrapped (no 2π jumps).
-//! 2. Each coordinate low-pass filtered by the zero-lag 4th-order Butterworth filter
-//!    ([`crate::signal::butterworth_zero_lag`], default cut-off 6 Hz, Winter's practice for
-//!    gross human motion), or not at all.
-//! 3. Their rates q̇ and q̈ by three-point central differences
-//!    ([`crate::signal::derivatives`]).
+//! 1. For each sample, the position of O1 (m) and, for each body, the unit quaternion of its
+//!    orientation S_JK relative to its lower body, made continuous in sign (q and -q are the
+//!    same rotation).
+//! 2. Each of these 3 + 4N signals low-pass filtered by the zero-lag 4th-order Butterworth
+//!    filter ([`crate::signal::butterworth_zero_lag`], default cut-off 6 Hz, Winter's practice
+//!    for gross human motion), or not at all; the quaternions renormalized.
+//! 3. Their rates by three-point central differences ([`crate::signal::derivatives`]).
 //! 4. The generalized speeds y (Huston Table 11.5) and their rates ẏ: for the root,
 //!    y1..3 = ṗ_OO1 and ẏ1..3 = p̈_OO1; for body k, the angular velocity of Bk relative to
-//!    Bj in Bj's frame, `y_k = W(α, β) θ̇` and `ẏ_k = W θ̈ + Ẇ θ̇` (Huston 11.7, and its time
-//!    derivative), with θ = (α, β, γ) the filtered angles.
+//!    Bj in Bj's frame, from the quaternion q of S_JK: `y_k = 2 vec(q̇ q*)` and
+//!    `ẏ_k = 2 vec(q̈ q*)` (the term q̇ q̇* is a scalar). No Bryant angles are involved, so a
+//!    motion may pass through their singularity (an elbow flexed 90°, cos β = 0).
 //! 5. τ = RNEA(q, y, ẏ) under gravity and the external loads active at t: τ[0..3] the residual
 //!    force on B1 at O1 and τ[3..6] the residual moment (R components, what the surroundings
 //!    supply), τ[3k..3k+3] the moment of Bj = L(Bk) on Bk at their joint, in Bj's frame, N m.
 //!
-//! The postures used are the filtered ones. Bryant angles are singular at cos β = 0: a motion
-//! that passes within [`crate::rotation::SINGULARITY_TOLERANCE`] of it is refused at that sample.
+//! The postures used are the filtered ones. The coordinates reported (`q`) are their Bryant
+//! angles, unwrapped (at the singularity, by the lenient decomposition: α = 0).
 
 #![allow(non_snake_case)]
+// Index loops over several signal columns at once read closer to the formulas.
+#![allow(clippy::needless_range_loop)]
 
 use crate::dynamics::{inverse_dynamics, DynamicsError, Forces, Workspace, DEFAULT_GRAVITY};
 use crate::kinematics::{Configuration, KinematicsError};
 use crate::model::Model;
 use crate::motion::{Motion, MotionError};
-use crate::rotation::{bryant_rate_matrix, bryant_rate_matrix_derivative};
+use crate::rotation::{angles_from_matrix_lenient, Convention, Sequence};
 use crate::signal::{butterworth_zero_lag, derivatives, unwrap_angles, FilterError};
 use crate::simulate::TimedLoad;
-use nalgebra::{Vector3, Vector6};
+use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector6};
 use thiserror::Error;
 
 /// The default low-pass cut-off, Hz (Winter 2009: 4-8 Hz for gross human motion).
@@ -96,16 +99,6 @@ pub enum InverseMotionError {
     /// A filter that cannot be applied.
     #[error(transparent)]
     Filter(#[from] FilterError),
-    /// A posture at the Bryant-angle singularity.
-    #[error("t = {time} s: joint {joint}: {source}")]
-    Singular {
-        /// Sample time, s.
-        time: f64,
-        /// The joint.
-        joint: String,
-        /// Why.
-        source: KinematicsError,
-    },
     /// The dynamics failed at a sample.
     #[error("t = {time} s: {source}")]
     Dynamics {
@@ -128,30 +121,29 @@ pub fn inverse_dynamics_of_motion(
         return Err(InverseMotionError::TooShort(n));
     }
     let t = &motion.time_s;
-    let m = 3 * model.len() + 3;
-    // Coordinates per sample, then per coordinate (columns).
-    let mut cols = vec![vec![0.0; n]; m];
+    let nb = model.len();
+    let m = 3 * nb + 3;
+    // Signals: the root position (3), then each body's quaternion (w, x, y, z), sign-continuous.
+    let mut cols = vec![vec![0.0; n]; 3 + 4 * nb];
+    let mut prev = vec![UnitQuaternion::identity(); nb];
     for (i, c) in motion.frames.iter().enumerate() {
-        let q = c.coordinates().map_err(|e| {
-            let joint = match &e {
-                KinematicsError::Singular { body, .. } => model
-                    .body(*body)
-                    .map(|b| b.joint.clone())
-                    .unwrap_or_default(),
-                _ => String::new(),
-            };
-            InverseMotionError::Singular {
-                time: t[i],
-                joint,
-                source: e,
-            }
-        })?;
-        for (j, v) in q.into_iter().enumerate() {
-            cols[j][i] = v;
+        for j in 0..3 {
+            cols[j][i] = c.p_OO1_0[j];
         }
-    }
-    for col in cols.iter_mut().skip(3) {
-        unwrap_angles(col);
+        for (k, s_jk) in c.S_JK.iter().enumerate() {
+            let mut q = UnitQuaternion::from_rotation_matrix(
+                &nalgebra::Rotation3::from_matrix_unchecked(*s_jk),
+            )
+            .into_inner();
+            if i > 0 && q.coords.dot(&prev[k].coords) < 0.0 {
+                q = -q;
+            }
+            prev[k] = UnitQuaternion::new_unchecked(q);
+            for (j, v) in q.coords.iter().enumerate() {
+                // nalgebra stores (x, y, z, w).
+                cols[3 + 4 * k + j][i] = *v;
+            }
+        }
     }
     let dts: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
     let mean = (t[n - 1] - t[0]) / (n - 1) as f64;
@@ -167,7 +159,23 @@ pub fn inverse_dynamics_of_motion(
             *col = butterworth_zero_lag(col, sample_hz, fc)?;
         }
     }
+    // Unit quaternions again after filtering.
+    for i in 0..n {
+        for k in 0..nb {
+            let o = 3 + 4 * k;
+            let norm = (0..4).map(|j| cols[o + j][i].powi(2)).sum::<f64>().sqrt();
+            for j in 0..4 {
+                cols[o + j][i] /= norm;
+            }
+        }
+    }
     let rates: Vec<(Vec<f64>, Vec<f64>)> = cols.iter().map(|c| derivatives(t, c)).collect();
+    let quat = |col: &dyn Fn(usize) -> f64, k: usize| {
+        let o = 3 + 4 * k;
+        Quaternion::new(col(o + 3), col(o), col(o + 1), col(o + 2))
+    };
+    // Bryant angles of the filtered postures, for the report (unwrapped below).
+    let mut angle_cols = vec![vec![0.0; n]; m];
     let mut ws = Workspace::new(model);
     let mut out = InverseMotion {
         time_s: t.clone(),
@@ -178,30 +186,50 @@ pub fn inverse_dynamics_of_motion(
         sample_hz,
     };
     let mut loads = Vec::with_capacity(settings.loads.len());
+    let mut postures = Vec::with_capacity(n);
+    let mut speeds = Vec::with_capacity(n);
     for i in 0..n {
-        let q: Vec<f64> = cols.iter().map(|c| c[i]).collect();
-        let qd: Vec<f64> = rates.iter().map(|r| r.0[i]).collect();
-        let qdd: Vec<f64> = rates.iter().map(|r| r.1[i]).collect();
+        let mut cfg = Configuration::reference(model);
         let mut y = vec![0.0; m];
         let mut ydot = vec![0.0; m];
-        y[..3].copy_from_slice(&qd[..3]);
-        ydot[..3].copy_from_slice(&qdd[..3]);
-        for k in 0..model.len() {
-            let r = 3 * k + 3..3 * k + 6;
-            let (a, b) = (q[r.start], q[r.start + 1]);
-            let th_d = Vector3::from_column_slice(&qd[r.clone()]);
-            let th_dd = Vector3::from_column_slice(&qdd[r.clone()]);
-            let w = bryant_rate_matrix(a, b);
-            let wd = bryant_rate_matrix_derivative(a, b, th_d[0], th_d[1]);
-            y[r.clone()].copy_from_slice((w * th_d).as_slice());
-            ydot[r].copy_from_slice((w * th_dd + wd * th_d).as_slice());
+        for j in 0..3 {
+            cfg.p_OO1_0[j] = cols[j][i];
+            angle_cols[j][i] = cols[j][i];
+            y[j] = rates[j].0[i];
+            ydot[j] = rates[j].1[i];
         }
-        let cfg = Configuration::from_coordinates(model, &q).map_err(|e| {
-            InverseMotionError::Dynamics {
-                time: t[i],
-                source: e.into(),
+        for k in 0..nb {
+            let q = quat(&|l| cols[l][i], k);
+            let qd = quat(&|l| rates[l].0[i], k);
+            let qdd = quat(&|l| rates[l].1[i], k);
+            let s_jk = *UnitQuaternion::new_unchecked(q)
+                .to_rotation_matrix()
+                .matrix();
+            cfg.S_JK[k] = s_jk;
+            let w = (qd * q.conjugate()).vector() * 2.0;
+            let wd = (qdd * q.conjugate()).vector() * 2.0;
+            y[3 * k + 3..3 * k + 6].copy_from_slice(w.as_slice());
+            ydot[3 * k + 3..3 * k + 6].copy_from_slice(wd.as_slice());
+            let (a, _) = angles_from_matrix_lenient(Sequence::XYZ, Convention::BodyFixed, &s_jk)
+                .map_err(|e| InverseMotionError::Dynamics {
+                    time: t[i],
+                    source: DynamicsError::Kinematics(KinematicsError::NotARotation {
+                        body: k + 1,
+                        source: e,
+                    }),
+                })?;
+            for c in 0..3 {
+                angle_cols[3 * k + 3 + c][i] = a[c];
             }
-        })?;
+        }
+        postures.push(cfg);
+        speeds.push((y, ydot));
+    }
+    for col in angle_cols.iter_mut().skip(3) {
+        unwrap_angles(col);
+    }
+    for (i, (cfg, (y, ydot))) in postures.into_iter().zip(speeds).enumerate() {
+        let q: Vec<f64> = angle_cols.iter().map(|c| c[i]).collect();
         loads.clear();
         loads.extend(
             settings
@@ -326,14 +354,12 @@ mod tests {
         (ev, ea)
     }
 
-    #[test]
-    fn sinusoid_speeds_and_accelerations_match_the_exact_ones() {
-        let m = load_builtin("huston-male-50").unwrap().unwrap();
-        let (amp, f) = (0.8, 1.0);
-        let motion = sinusoid(&m, amp, f);
+    /// Raw and filtered inverse dynamics of the elbow motion; their speeds and rates against
+    /// the exact ones. Returns the filtered result.
+    fn check_speeds(m: &Model, motion: &Motion, amp: f64, f: f64) -> InverseMotion {
         let raw = inverse_dynamics_of_motion(
-            &m,
-            &motion,
+            m,
+            motion,
             &InverseSettings {
                 cutoff_hz: None,
                 ..InverseSettings::default()
@@ -341,13 +367,23 @@ mod tests {
         )
         .unwrap();
         let (ev, ea) = errors(&raw, amp, f);
-        // Central differences: relative error (ωh)²/6 = 6.6e-4 for β̇, (ωh)²/12 for β̈.
-        assert!(ev < 7e-4 && ea < 4e-4, "raw: {ev:e} {ea:e}");
-        let filtered =
-            inverse_dynamics_of_motion(&m, &motion, &InverseSettings::default()).unwrap();
+        // Central differences of the quaternion's components: for an angle the relative error
+        // is (ωh)²/6 = 6.6e-4 for β̇ and (ωh)²/12 for β̈; the components, sines and cosines
+        // of β/2, add their own curvature (measured: 7.6e-4 and 3.5e-4).
+        assert!(ev < 8e-4 && ea < 4e-4, "raw: {ev:e} {ea:e}");
+        let filtered = inverse_dynamics_of_motion(m, motion, &InverseSettings::default()).unwrap();
         let (fv, fa) = errors(&filtered, amp, f);
         // 1 Hz is far below the 6 Hz cut-off: the 4th-order filter passes it within 0.1 %.
         assert!(fv < 2e-3 && fa < 2e-3, "filtered: {fv:e} {fa:e}");
+        filtered
+    }
+
+    #[test]
+    fn sinusoid_speeds_and_accelerations_match_the_exact_ones() {
+        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let (amp, f) = (0.8, 1.0);
+        let motion = sinusoid(&m, amp, f);
+        let filtered = check_speeds(&m, &motion, amp, f);
         // The elbow moment against RNEA on the exact speeds and rates.
         let mut ws = Workspace::new(&m);
         let mut worst = 0.0f64;
@@ -364,8 +400,9 @@ mod tests {
             worst = worst.max((tau[16] - filtered.tau[i][16]).abs());
             peak = peak.max(tau[16].abs());
         }
+        // Measured 3.05e-3 of the peak (2.4e-3 when the angles themselves were filtered).
         assert!(
-            worst < 3e-3 * peak,
+            worst < 4e-3 * peak,
             "elbow moment error {worst} of {peak} N m"
         );
     }
@@ -395,15 +432,28 @@ mod tests {
             inverse_dynamics_of_motion(&m, &short, &InverseSettings::default()),
             Err(InverseMotionError::TooShort(2))
         );
+        // A posture at the Bryant singularity is no fault any more (quaternions).
         let mut singular = motion;
         singular.frames[10].S_JK[4] =
             crate::rotation::bryant_matrix(0.0, std::f64::consts::FRAC_PI_2, 0.0);
-        match inverse_dynamics_of_motion(&m, &singular, &InverseSettings::default()) {
-            Err(InverseMotionError::Singular { joint, time, .. }) => {
-                assert_eq!(joint, "left_elbow");
-                assert!((time - 0.1).abs() < 1e-12);
-            }
-            other => panic!("{other:?}"),
+        assert!(inverse_dynamics_of_motion(&m, &singular, &InverseSettings::default()).is_ok());
+    }
+    #[test]
+    fn a_motion_through_the_bryant_singularity() {
+        // The elbow flexes through 90 degrees (β = π/2 + 0.5 sin 2πt, cos β = 0 twice a
+        // second): the speeds and rates still match the exact ones.
+        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let (amp, f) = (0.5, 1.0);
+        let mut motion = sinusoid(&m, amp, f);
+        for (i, c) in motion.frames.iter_mut().enumerate() {
+            let t = i as f64 * 0.01;
+            c.S_JK[4] = crate::rotation::bryant_matrix(
+                0.0,
+                std::f64::consts::FRAC_PI_2 + amp * (TAU * f * t).sin(),
+                0.0,
+            );
         }
+        let filtered = check_speeds(&m, &motion, amp, f);
+        assert!(filtered.tau.iter().flatten().all(|v| v.is_finite()));
     }
 }
