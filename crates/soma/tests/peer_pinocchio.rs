@@ -15,42 +15,12 @@ use soma::kinematics::Configuration;
 use std::path::PathBuf;
 use std::process::Command;
 
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
-    fn vec(&mut self, n: usize, scale: f64) -> Vec<f64> {
-        (0..n).map(|_| scale * self.next()).collect()
-    }
-}
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+mod common;
+use common::{python_with, root, Lcg};
 
 /// The Python with Pinocchio, or None (with the reason).
 fn python() -> Result<PathBuf, String> {
-    let candidates: Vec<PathBuf> = std::env::var_os("SOMA_PYTHON")
-        .map(PathBuf::from)
-        .into_iter()
-        .chain([root().join(".venv/bin/python")])
-        .collect();
-    for p in candidates {
-        let ok = Command::new(&p)
-            .args(["-c", "import pinocchio"])
-            .output()
-            .map(|o| o.status.success())
-            .unwrap_or(false);
-        if ok {
-            return Ok(p);
-        }
-    }
-    Err("no Python with pinocchio (run scripts/test.sh, which installs peers/requirements.txt into .venv)".into())
+    python_with("pinocchio", "pinocchio")
 }
 
 fn rel(a: &[f64], b: &[f64]) -> f64 {

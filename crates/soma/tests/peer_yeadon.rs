@@ -30,28 +30,12 @@ use soma::whole_body::WholeBody;
 use std::path::PathBuf;
 use std::process::Command;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+mod common;
+use common::{python_with, root};
 
 /// The Python with the `yeadon` package, or why there is none.
 fn python() -> Result<PathBuf, String> {
-    let candidates: Vec<PathBuf> = std::env::var_os("SOMA_PYTHON")
-        .map(PathBuf::from)
-        .into_iter()
-        .chain([root().join(".venv/bin/python")])
-        .collect();
-    for p in candidates {
-        let ok = Command::new(&p)
-            .args(["-c", "import yeadon"])
-            .output()
-            .map(|o| o.status.success())
-            .unwrap_or(false);
-        if ok {
-            return Ok(p);
-        }
-    }
-    Err("no Python with the yeadon package (run scripts/test.sh, which installs peers/requirements.txt into .venv)".into())
+    python_with("yeadon", "the yeadon package")
 }
 
 fn v3(v: &Value) -> Vector3<f64> {
