@@ -2,13 +2,15 @@
 //! about O, O(N), with a floating root and spherical joints.
 
 use super::workspace::Matrix6x3;
-use super::workspace::{gravity_acceleration, prepare, tau_at, validate, Workspace};
+use super::workspace::{
+    articulate_joint, gravity_acceleration, prepare, tau_at, validate, Workspace,
+};
 use super::{DynamicsError, Forces};
 use crate::kinematics::Configuration;
 use crate::model::Model;
 use crate::model::RootJoint;
 use crate::spatial::cross_force;
-use nalgebra::{Matrix6, Vector3, Vector6};
+use nalgebra::{Vector3, Vector6};
 
 /// The generalized accelerations ẏ (length 3N+3) at (q, y) under `forces`, into `ws.ydot`;
 /// the body accelerations are in `ws.kin` (`alpha_0K_0`, `a_OGk_0`). Allocates nothing.
@@ -33,30 +35,12 @@ pub fn forward_dynamics_aba<'w>(
         if b.lower == 0 {
             continue;
         }
-        let s = ws.S[i];
-        let u_mat = ws.IA[i] * s;
-        let d = s.transpose() * u_mat;
-        let dinv = d
-            .try_inverse()
-            .ok_or(DynamicsError::Singular { body: i + 1 })?;
-        if dinv.iter().any(|x| !x.is_finite()) {
-            return Err(DynamicsError::Singular { body: i + 1 });
-        }
         let tau = Vector3::new(
             tau_at(forces.tau, 3 * i + 3),
             tau_at(forces.tau, 3 * i + 4),
             tau_at(forces.tau, 3 * i + 5),
         );
-        let u = tau - s.transpose() * ws.pA[i];
-        let ud = u_mat * dinv;
-        let ia: Matrix6<f64> = ws.IA[i] - ud * u_mat.transpose();
-        let pa: Vector6<f64> = ws.pA[i] + ia * ws.c[i] + ud * u;
-        ws.U[i] = u_mat;
-        ws.Dinv[i] = dinv;
-        ws.u[i] = u;
-        let j = b.lower - 1;
-        ws.IA[j] += ia;
-        ws.pA[j] += pa;
+        articulate_joint(ws, i, b.lower - 1, tau, None)?;
     }
     // The root: a 6-degree-of-freedom joint with R, or (pinned) a spherical joint at O1.
     let s = ws.S_root;

@@ -19,7 +19,7 @@
 
 use super::workspace::Matrix6x3;
 use super::workspace::{
-    gravity_acceleration, prepare, prepare_spatial, tau_at, validate, Workspace,
+    articulate_joint, gravity_acceleration, prepare, prepare_spatial, tau_at, validate, Workspace,
 };
 use super::{DynamicsError, Forces};
 use crate::kinematics::Configuration;
@@ -177,29 +177,12 @@ fn hybrid_core(
             ws.pA[j] += pa;
             continue;
         }
-        let u_mat = ws.IA[i] * s;
-        let mut d = s.transpose() * u_mat;
-        if let Some(c) = cj.get(i) {
-            d += c * h;
-        }
-        let dinv = d
-            .try_inverse()
-            .filter(|m| m.iter().all(|x| x.is_finite()))
-            .ok_or(DynamicsError::Singular { body: i + 1 })?;
         let tau = Vector3::new(
             tau_at(forces.tau, 3 * i + 3),
             tau_at(forces.tau, 3 * i + 4),
             tau_at(forces.tau, 3 * i + 5),
         );
-        let u = tau - s.transpose() * ws.pA[i];
-        let ud = u_mat * dinv;
-        let ia: Matrix6<f64> = ws.IA[i] - ud * u_mat.transpose();
-        let pa: Vector6<f64> = ws.pA[i] + ia * ws.c[i] + ud * u;
-        ws.U[i] = u_mat;
-        ws.Dinv[i] = dinv;
-        ws.u[i] = u;
-        ws.IA[j] += ia;
-        ws.pA[j] += pa;
+        articulate_joint(ws, i, j, tau, cj.get(i).map(|c| c * h))?;
     }
     // The root: D ẏ_root = rhs with D = Sᵀ Iᴬ S (+ h C_1 on the rotation) and
     // rhs = τ_root - Sᵀ pᴬ - Uᵀ a_in, split into translation (T) and rotation (R) blocks.

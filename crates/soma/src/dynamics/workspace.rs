@@ -232,3 +232,36 @@ pub(crate) fn tau_at(tau: &[f64], l: usize) -> f64 {
         tau[l]
     }
 }
+
+/// One inward step of the articulated body algorithm at the spherical joint of body index `i`
+/// onto its lower body `j` (Featherstone 2008, Eq. 7.38-7.41): U = Iᴬ S, D = Sᵀ U (+ `damping`,
+/// the h C of an implicit step), u = τ - Sᵀ pᴬ, then Iᵃ = Iᴬ - U D⁻¹ Uᵀ and
+/// pᵃ = pᴬ + Iᵃ c + U D⁻¹ u added to the lower body's. Keeps U, D⁻¹ and u for the outward pass.
+pub(crate) fn articulate_joint(
+    ws: &mut Workspace,
+    i: usize,
+    j: usize,
+    tau: Vector3<f64>,
+    damping: Option<Matrix3<f64>>,
+) -> Result<(), DynamicsError> {
+    let s = ws.S[i];
+    let u_mat = ws.IA[i] * s;
+    let mut d = s.transpose() * u_mat;
+    if let Some(c) = damping {
+        d += c;
+    }
+    let dinv = d
+        .try_inverse()
+        .filter(|m| m.iter().all(|x| x.is_finite()))
+        .ok_or(DynamicsError::Singular { body: i + 1 })?;
+    let u = tau - s.transpose() * ws.pA[i];
+    let ud = u_mat * dinv;
+    let ia: Matrix6<f64> = ws.IA[i] - ud * u_mat.transpose();
+    let pa: Vector6<f64> = ws.pA[i] + ia * ws.c[i] + ud * u;
+    ws.U[i] = u_mat;
+    ws.Dinv[i] = dinv;
+    ws.u[i] = u;
+    ws.IA[j] += ia;
+    ws.pA[j] += pa;
+    Ok(())
+}
