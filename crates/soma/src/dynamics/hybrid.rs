@@ -25,7 +25,7 @@ use super::{DynamicsError, Forces};
 use crate::kinematics::Configuration;
 use crate::model::{Model, RootJoint};
 use crate::spatial::cross_force;
-use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
+use nalgebra::{Const, DimMin, Matrix3, Matrix6, SMatrix, SVector, Vector3, Vector6};
 
 /// Linearly implicit damping terms for a velocity step of length `h`.
 #[derive(Debug, Clone, Copy)]
@@ -217,20 +217,20 @@ fn hybrid_core(
     let singular = DynamicsError::Singular { body: 1 };
     match (t_fixed, r_fixed) {
         (false, false) => {
-            yd = solve6(&d, &rhs).ok_or(singular.clone())?;
+            yd = solve_checked(&d, &rhs).ok_or(singular.clone())?;
         }
         (true, false) => {
             let dtr: Matrix3<f64> = d.fixed_view::<3, 3>(3, 0).into_owned();
             let drr: Matrix3<f64> = d.fixed_view::<3, 3>(3, 3).into_owned();
             let r: Vector3<f64> = rhs.fixed_rows::<3>(3) - dtr * yd.fixed_rows::<3>(0);
-            let x = solve3(&drr, &r).ok_or(singular.clone())?;
+            let x = solve_checked(&drr, &r).ok_or(singular.clone())?;
             yd.fixed_rows_mut::<3>(3).copy_from(&x);
         }
         (false, true) => {
             let dtt: Matrix3<f64> = d.fixed_view::<3, 3>(0, 0).into_owned();
             let dtr: Matrix3<f64> = d.fixed_view::<3, 3>(0, 3).into_owned();
             let r: Vector3<f64> = rhs.fixed_rows::<3>(0) - dtr * yd.fixed_rows::<3>(3);
-            let x = solve3(&dtt, &r).ok_or(singular.clone())?;
+            let x = solve_checked(&dtt, &r).ok_or(singular.clone())?;
             yd.fixed_rows_mut::<3>(0).copy_from(&x);
         }
         (true, true) => {}
@@ -272,24 +272,20 @@ fn hybrid_core(
     Ok(())
 }
 
-/// Solve a x = b by LU with partial pivoting, or None when a pivot is under 1e-12 of the
-/// largest diagonal entry (a singular articulated inertia: massless or inertia-free bodies).
-fn solve6(a: &Matrix6<f64>, b: &Vector6<f64>) -> Option<Vector6<f64>> {
+/// Solve a x = b (a square, 3x3 or 6x6) by LU with partial pivoting, or None when a pivot is
+/// under 1e-12 of the largest diagonal entry (a singular articulated inertia: massless or
+/// inertia-free bodies).
+fn solve_checked<const N: usize>(
+    a: &SMatrix<f64, N, N>,
+    b: &SVector<f64, N>,
+) -> Option<SVector<f64, N>>
+where
+    Const<N>: DimMin<Const<N>, Output = Const<N>>,
+{
     let lu = a.lu();
     let tol = 1e-12 * a.diagonal().amax();
     let u = lu.u();
-    if tol.is_nan() || tol <= 0.0 || (0..6).any(|i| u[(i, i)].abs() <= tol) {
-        return None;
-    }
-    lu.solve(b)
-}
-
-/// [`solve6`] for 3x3.
-fn solve3(a: &Matrix3<f64>, b: &Vector3<f64>) -> Option<Vector3<f64>> {
-    let lu = a.lu();
-    let tol = 1e-12 * a.diagonal().amax();
-    let u = lu.u();
-    if tol.is_nan() || tol <= 0.0 || (0..3).any(|i| u[(i, i)].abs() <= tol) {
+    if tol.is_nan() || tol <= 0.0 || (0..N).any(|i| u[(i, i)].abs() <= tol) {
         return None;
     }
     lu.solve(b)
