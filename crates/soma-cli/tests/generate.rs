@@ -2,7 +2,9 @@
 //! bad-input path. Snapshots live in `tests/snapshots/generate__*.snap`.
 
 use std::path::PathBuf;
-use std::process::Command;
+
+mod common;
+use common::soma_in;
 
 /// A fresh empty folder for one test.
 fn scratch(name: &str) -> PathBuf {
@@ -10,21 +12,6 @@ fn scratch(name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
-}
-
-/// Run `soma` in `dir`; returns "exit: N", stdout and stderr.
-fn soma_in(dir: &PathBuf, args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_soma"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run soma");
-    format!(
-        "exit: {}\n--- stdout\n{}--- stderr\n{}",
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    )
 }
 
 macro_rules! golden {

@@ -4,7 +4,9 @@
 //! and every bad-input path. Snapshots live in `tests/snapshots/import__*.snap`.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
+
+mod common;
+use common::soma_in;
 
 const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/motion");
 
@@ -22,21 +24,6 @@ fn scratch(name: &str) -> PathBuf {
         .join("../soma/tests/fixtures/c3d-org-sample02-pc_int.c3d");
     std::fs::copy(c3d, d.join("pc_int.c3d")).unwrap();
     d
-}
-
-/// Run `soma` in `dir`; returns "exit: N", stdout and stderr.
-fn soma_in(dir: &Path, args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_soma"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run soma");
-    format!(
-        "exit: {}\n--- stdout\n{}--- stderr\n{}",
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    )
 }
 
 /// Write `text` into `dir/name` (a bad file made from a good one).

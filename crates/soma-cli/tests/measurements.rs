@@ -3,7 +3,9 @@
 //! `tests/snapshots/measurements__*.snap`.
 
 use std::path::PathBuf;
-use std::process::Command;
+
+mod common;
+use common::soma_in;
 
 const EXAMPLE: &str = include_str!("../../../examples/measurements/example-male.toml");
 
@@ -19,21 +21,6 @@ fn scratch(name: &str, edits: &[(&str, &str)]) -> PathBuf {
     }
     std::fs::write(d.join("body.toml"), text).unwrap();
     d
-}
-
-/// Run `soma` in `dir`; returns "exit: N", stdout and stderr.
-fn soma_in(dir: &PathBuf, args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_soma"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run soma");
-    format!(
-        "exit: {}\n--- stdout\n{}--- stderr\n{}",
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    )
 }
 
 /// A bad measurement file: the example with edits, run with `generate --measurements`.

@@ -6,7 +6,9 @@
 //! of the pose `examples/poses/sitting.toml`, so that the paths in the messages are relative and the same on every machine.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
+
+mod common;
+use common::soma_in as soma;
 
 fn fixtures() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures")
@@ -24,21 +26,6 @@ fn work(name: &str) -> PathBuf {
     let sitting = fixtures().join("../../../../examples/poses/sitting.toml");
     std::fs::copy(sitting, dir.join("pose.toml")).unwrap();
     dir
-}
-
-/// Run `soma` in `dir`; returns "exit: N", stdout and stderr.
-fn soma(dir: &Path, args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_soma"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run soma");
-    format!(
-        "exit: {}\n--- stdout\n{}--- stderr\n{}",
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    )
 }
 
 fn decode(path: &Path) -> (u32, u32, Vec<u8>) {
