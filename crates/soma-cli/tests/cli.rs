@@ -4,23 +4,16 @@
 use std::path::PathBuf;
 use std::process::Command;
 
+mod common;
+use common::soma_in;
+
 fn fixtures() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures")
 }
 
 /// Run `soma` in the fixtures folder; returns "exit: N", stdout and stderr.
 fn soma(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_soma"))
-        .args(args)
-        .current_dir(fixtures())
-        .output()
-        .expect("run soma");
-    format!(
-        "exit: {}\n--- stdout\n{}--- stderr\n{}",
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    )
+    soma_in(&fixtures(), args)
 }
 
 macro_rules! golden {
