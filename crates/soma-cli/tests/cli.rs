@@ -890,6 +890,13 @@ golden!(
     "/tmp/soma-never"
 );
 golden!(
+    err_scenario_limit_sequence,
+    "simulate",
+    "scenarios/bad-limit-sequence.toml",
+    "--out",
+    "/tmp/soma-never"
+);
+golden!(
     err_scenario_integrator,
     "simulate",
     "scenarios/bad-integrator.toml",

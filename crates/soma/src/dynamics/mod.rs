@@ -37,8 +37,8 @@ pub(crate) use hybrid::hybrid_dynamics_aba_unchecked;
 pub use hybrid::{hybrid_dynamics_aba, point_damping, ImplicitDamping};
 pub use kane::{kane, point_partial_velocity, KaneEquations};
 pub use passive::{
-    add_passive_moments, add_passive_moments_and_damping, rotation_vector, AngleLimits,
-    JointProperties,
+    add_passive_moments, add_passive_moments_and_damping, add_passive_moments_and_jacobians,
+    rotation_vector, AngleLimits, JointProperties,
 };
 pub use rnea::inverse_dynamics;
 pub use workspace::{MassMatrix, Workspace};

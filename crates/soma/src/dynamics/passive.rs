@@ -9,28 +9,36 @@
 //!   for k3 > 0).
 //! - Viscous damping: M = -c ω̂, ω̂ the relative angular velocity (Bj components).
 //! - Smooth (regularized Coulomb) friction: M = -μ tanh(|ω̂| / ω_s) ω̂ / |ω̂|.
-//! - Range-of-motion limits per Bryant angle θi ∈ [lo_i, hi_i]: beyond a limit, a stiff
-//!   one-sided resistive generalized force Q_i = -k_lim (θi - limit) - c_lim θ̇i (never pulling
-//!   toward the limit), applied as a moment about the axis of that angle's rotation: the i-th
-//!   column w_i of W(α, β) of Huston (11.7), M = Σ Q_i w_i. θ̇ = W⁻¹ ω̂ (zero damping within
-//!   1e-6 of the Bryant singularity, where W cannot be inverted).
+//! - Range-of-motion limits per angle θi ∈ [lo_i, hi_i] (Bryant angles, or another body-fixed
+//!   sequence of the same three axes, [`AngleLimits`]): beyond a limit, a stiff one-sided
+//!   resistive generalized force Q_i = -k_lim (θi - limit) - c_lim θ̇i (never pulling toward
+//!   the limit), applied as a moment about the axis of that angle's rotation: the i-th column
+//!   w_i of W (for Bryant angles W(α, β) of Huston (11.7)), M = Σ Q_i w_i. θ̇ = W⁻¹ ω̂ (zero
+//!   damping within 1e-6 of the sequence's singularity, where W cannot be inverted).
 
 use crate::kinematics::Configuration;
 use crate::model::Model;
-use crate::rotation::{angles_from_matrix_lenient, bryant_rate_matrix, Convention, Sequence};
+use crate::rotation::{body_fixed_angles_unchecked, bryant_angles_unchecked, Sequence};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
-/// A range-of-motion limit on the three Bryant angles of a joint.
+/// A range-of-motion limit on the three angles of a joint: α, β, γ the rotations about Bj's
+/// X, Y and Z axes, taken in the order `sequence` (body-fixed; Huston's Bryant angles are
+/// `XYZ`). Any Tait-Bryan sequence is singular where its middle angle is ±90°, where the outer
+/// two angles lose their meaning; a joint whose range of motion reaches there (a knee or an
+/// elbow flexing past 90° about Y) should put that axis first (`YXZ`: flexion, then
+/// ab/adduction, then axial rotation).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AngleLimits {
-    /// Lower limits of α, β, γ, rad.
+    /// Lower limits of α, β, γ (about X, Y, Z), rad.
     pub lower: [f64; 3],
-    /// Upper limits of α, β, γ, rad.
+    /// Upper limits of α, β, γ (about X, Y, Z), rad.
     pub upper: [f64; 3],
     /// Stiffness beyond a limit, N m/rad.
     pub stiffness: f64,
     /// Damping beyond a limit, N m s/rad.
     pub damping: f64,
+    /// The order of the rotations (a Tait-Bryan sequence; `XYZ`, Huston's, by default).
+    pub sequence: Sequence,
 }
 
 /// The passive properties of one joint (all optional: zero means absent).
@@ -81,7 +89,7 @@ pub fn add_passive_moments(
     props: &[Option<JointProperties>],
     tau: &mut [f64],
 ) -> f64 {
-    passive(model, cfg, y, props, tau, None)
+    passive(model, cfg, y, props, tau, None, None)
 }
 
 /// [`add_passive_moments`], and also each joint's damping matrix C_k = -∂τ_k/∂ŷ_k (3x3, in the
@@ -101,7 +109,89 @@ pub fn add_passive_moments_and_damping(
     for d in damping.iter_mut() {
         *d = Matrix3::zeros();
     }
-    passive(model, cfg, y, props, tau, Some(damping))
+    passive(model, cfg, y, props, tau, Some(damping), None)
+}
+
+/// [`add_passive_moments_and_damping`], and also each joint's stiffness K_k (3x3, Bj's frame,
+/// N m/rad) into `stiffness[k-1]`: the rate of the moments along a relative rotation of the
+/// joint is dτ_k/dt = -K_k ŷ_k (+ the damping terms). For each active range-of-motion limit on
+/// angle i, k_lim w_i (W⁻¹)_i, exact; for the spring, S_JN ((k + k3 |φ|²) I + 2 k3 φ φᵀ) S_JNᵀ,
+/// which takes φ̇ ≈ S_JNᵀ ŷ (exact at the neutral orientation, and symmetric positive
+/// definite). For linearly implicit integration of the stiffness (an approximate K keeps the
+/// integrator consistent: it changes only its stability).
+pub fn add_passive_moments_and_jacobians(
+    model: &Model,
+    cfg: &Configuration,
+    y: &[f64],
+    props: &[Option<JointProperties>],
+    tau: &mut [f64],
+    damping: &mut [Matrix3<f64>],
+    stiffness: &mut [Matrix3<f64>],
+) -> f64 {
+    for d in damping.iter_mut().chain(stiffness.iter_mut()) {
+        *d = Matrix3::zeros();
+    }
+    passive(model, cfg, y, props, tau, Some(damping), Some(stiffness))
+}
+
+/// W(α, β) of Huston (11.7) and its inverse (zero within 1e-6 of the Bryant singularity) for
+/// the angles `theta` of a rotation S whose cos β is `cos_beta` = hypot(S11, S12): sin β = S13,
+/// and (sin α, cos α) = (-S23, S33) / cos β (α = 0 at the singularity, as the angles have it).
+fn bryant_rate_matrices(
+    s: &Matrix3<f64>,
+    theta: &[f64; 3],
+    cos_beta: f64,
+) -> (Matrix3<f64>, Matrix3<f64>) {
+    let sb = s[(0, 2)];
+    let cb = cos_beta;
+    let (sa, ca) = if theta[0] == 0.0 {
+        (0.0, 1.0)
+    } else {
+        (-s[(1, 2)] / cb, s[(2, 2)] / cb)
+    };
+    // Huston (11.7)
+    let w = Matrix3::new(1.0, 0.0, sb, 0.0, ca, -sa * cb, 0.0, sa, ca * cb);
+    let winv = if cb > 1e-6 {
+        // θ̇2 = cα ω2 + sα ω3, θ̇3 = (cα ω3 - sα ω2) / cβ, θ̇1 = ω1 - sβ θ̇3.
+        Matrix3::new(
+            1.0,
+            sb * sa / cb,
+            -sb * ca / cb,
+            0.0,
+            ca,
+            sa,
+            0.0,
+            -sa / cb,
+            ca / cb,
+        )
+    } else {
+        Matrix3::zeros()
+    };
+    (w, winv)
+}
+
+/// The angles of S_JK in `sequence` (in its order), W (its columns the axes of the three
+/// rotations in Bj's frame: ω̂ = W θ̇) and W⁻¹ (zero within 1e-6 of the singularity).
+fn limit_angles(sequence: Sequence, s: &Matrix3<f64>) -> ([f64; 3], Matrix3<f64>, Matrix3<f64>) {
+    if sequence == Sequence::XYZ {
+        let (theta, cos_beta) = bryant_angles_unchecked(s);
+        let (w, winv) = bryant_rate_matrices(s, &theta, cos_beta);
+        return (theta, w, winv);
+    }
+    let (theta, margin) = body_fixed_angles_unchecked(sequence, s);
+    let [a1, a2, a3] = sequence.axes();
+    let r1 = a1.rotation_matrix(theta[0]);
+    let w = Matrix3::from_columns(&[
+        a1.unit_vector(),
+        r1 * a2.unit_vector(),
+        r1 * a2.rotation_matrix(theta[1]) * a3.unit_vector(),
+    ]);
+    let winv = if margin > 1e-6 {
+        w.try_inverse().unwrap_or_default()
+    } else {
+        Matrix3::zeros()
+    };
+    (theta, w, winv)
 }
 
 fn passive(
@@ -111,6 +201,7 @@ fn passive(
     props: &[Option<JointProperties>],
     tau: &mut [f64],
     mut damping: Option<&mut [Matrix3<f64>]>,
+    mut stiffness: Option<&mut [Matrix3<f64>]>,
 ) -> f64 {
     let mut potential = 0.0;
     for (i, p) in props.iter().enumerate().take(model.len()) {
@@ -118,11 +209,18 @@ fn passive(
         let s_jk = cfg.S_JK[i];
         let w = Vector3::new(y[3 * i + 3], y[3 * i + 4], y[3 * i + 5]);
         let mut m = Vector3::zeros();
+        let mut kmat = Matrix3::zeros();
         if p.stiffness != 0.0 || p.stiffness_cubic != 0.0 {
             let phi = rotation_vector(&(p.neutral.transpose() * s_jk));
             let a2 = phi.norm_squared();
-            m -= p.neutral * phi * (p.stiffness + p.stiffness_cubic * a2);
+            let k = p.stiffness + p.stiffness_cubic * a2;
+            m -= p.neutral * phi * k;
             potential += 0.5 * p.stiffness * a2 + 0.25 * p.stiffness_cubic * a2 * a2;
+            if stiffness.is_some() {
+                let local =
+                    Matrix3::identity() * k + phi * phi.transpose() * (2.0 * p.stiffness_cubic);
+                kmat = p.neutral * local * p.neutral.transpose();
+            }
         }
         m -= w * p.damping;
         let mut c = Matrix3::identity() * p.damping;
@@ -143,28 +241,28 @@ fn passive(
             }
         }
         if let Some(l) = &p.limits {
-            if let Ok((theta, _)) =
-                angles_from_matrix_lenient(Sequence::XYZ, Convention::BodyFixed, &s_jk)
-            {
-                let wm = bryant_rate_matrix(theta[0], theta[1]);
-                let winv = if theta[1].cos().abs() > 1e-6 {
-                    wm.try_inverse().unwrap_or_default()
-                } else {
-                    Matrix3::zeros()
-                };
+            // S_JK comes from a configuration, whose matrices are rotations.
+            let (theta, wm, winv) = limit_angles(l.sequence, &s_jk);
+            if theta.iter().all(|t| t.is_finite()) {
                 let rates = winv * w;
+                let axes = l.sequence.axes();
                 for a in 0..3 {
-                    let q = if theta[a] > l.upper[a] {
-                        (-l.stiffness * (theta[a] - l.upper[a]) - l.damping * rates[a]).min(0.0)
-                    } else if theta[a] < l.lower[a] {
-                        (-l.stiffness * (theta[a] - l.lower[a]) - l.damping * rates[a]).max(0.0)
+                    // The a-th angle of the sequence is the rotation about axis x.
+                    let x = axes[a].index();
+                    let q = if theta[a] > l.upper[x] {
+                        (-l.stiffness * (theta[a] - l.upper[x]) - l.damping * rates[a]).min(0.0)
+                    } else if theta[a] < l.lower[x] {
+                        (-l.stiffness * (theta[a] - l.lower[x]) - l.damping * rates[a]).max(0.0)
                     } else {
                         0.0
                     };
                     if q != 0.0 {
                         m += wm.column(a) * q;
-                        // Unclamped: the damping acts; -∂(w_a q)/∂ŷ = c_lim w_a (W⁻¹)_a.
-                        c += wm.column(a) * winv.row(a) * l.damping;
+                        // Unclamped: the damping acts; -∂(w_a q)/∂ŷ = c_lim w_a (W⁻¹)_a,
+                        // and along a rotation -d(w_a q)/dt = k_lim w_a (W⁻¹)_a ŷ + ...
+                        let wa_winv = wm.column(a) * winv.row(a);
+                        c += wa_winv * l.damping;
+                        kmat += wa_winv * l.stiffness;
                     }
                 }
             }
@@ -174,6 +272,9 @@ fn passive(
         }
         if let Some(d) = damping.as_deref_mut() {
             d[i] = c;
+        }
+        if let Some(k) = stiffness.as_deref_mut() {
+            k[i] = kmat;
         }
     }
     potential
@@ -241,6 +342,11 @@ mod tests {
                         upper: [0.1; 3],
                         stiffness: 300.0,
                         damping: 7.0,
+                        sequence: if k % 2 == 0 {
+                            Sequence::XYZ
+                        } else {
+                            Sequence::YXZ
+                        },
                     }),
                     ..Default::default()
                 })
@@ -300,6 +406,7 @@ mod tests {
                 upper: [0.1, 0.0, 0.1],
                 stiffness: 500.0,
                 damping: 5.0,
+                sequence: Sequence::XYZ,
             }),
             ..Default::default()
         });
@@ -332,5 +439,125 @@ mod tests {
             "{}",
             tau[16]
         );
+    }
+
+    #[test]
+    fn stiffness_matrices_are_the_rates_along_a_rotation() {
+        // dτ_k/dε along S_JK(ε) = Rot(ε d) S_JK, at rest, is -K_k d (first order in the small
+        // offsets from the neutral orientation and past the limits: the terms K leaves out are
+        // the moment times the turning of its axis). Springs about a tilted neutral, with cubic
+        // stiffening; then limits alone, each angle 1e-4 rad past its bound.
+        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let neutral = crate::rotation::bryant_matrix(0.3, -0.2, 0.5);
+        let mut r = crate::test_util::Lcg(41);
+        let springs: Vec<Option<JointProperties>> = (0..17)
+            .map(|k| {
+                Some(JointProperties {
+                    neutral,
+                    stiffness: 20.0 + k as f64,
+                    stiffness_cubic: 40.0,
+                    ..Default::default()
+                })
+            })
+            .collect();
+        // Limits 1e-4 rad inside `theta` (in `sequence` order) where `past` (per sequence
+        // slot) is negative (a lower bound) or positive (an upper bound).
+        let limits = |sequence: Sequence, theta: &[f64; 3], past: [f64; 3]| {
+            let mut l = AngleLimits {
+                lower: [-3.0; 3],
+                upper: [3.0; 3],
+                stiffness: 300.0,
+                damping: 10.0,
+                sequence,
+            };
+            for (a, axis) in sequence.axes().into_iter().enumerate() {
+                if past[a] < 0.0 {
+                    l.lower[axis.index()] = theta[a] + 1e-4;
+                } else if past[a] > 0.0 {
+                    l.upper[axis.index()] = theta[a] - 1e-4;
+                }
+            }
+            l
+        };
+        for case in 0..2 {
+            let mut cfg = Configuration::from_coordinates(&m, &r.vec(54, 0.6)).unwrap();
+            let mut props = springs.clone();
+            for i in 0..17 {
+                if case == 0 {
+                    let small = Vector3::new(r.next(), r.next(), r.next()) * 1e-4;
+                    cfg.S_JK[i] = neutral * Rotation3::new(small).into_inner();
+                } else {
+                    let sequence = [Sequence::XYZ, Sequence::YXZ, Sequence::ZXY][i % 3];
+                    let t = crate::rotation::body_fixed_angles_unchecked(sequence, &cfg.S_JK[i]).0;
+                    // One or two of the three angles past a bound (with all three, Σ w_a
+                    // (W⁻¹)_a = I would hide errors in the single terms).
+                    let mut past = [0.0; 3];
+                    past[i % 3] = r.next();
+                    if i % 2 == 1 {
+                        past[(i + 1) % 3] = r.next();
+                    }
+                    props[i] = Some(JointProperties {
+                        limits: Some(limits(sequence, &t, past)),
+                        ..Default::default()
+                    });
+                }
+            }
+            let y = vec![0.0; 54];
+            let mut tau = vec![0.0; 54];
+            let (mut c, mut k) = (vec![Matrix3::zeros(); 17], vec![Matrix3::zeros(); 17]);
+            add_passive_moments_and_jacobians(&m, &cfg, &y, &props, &mut tau, &mut c, &mut k);
+            let eps = 1e-7;
+            for i in 0..17 {
+                let d = Vector3::new(r.next(), r.next(), r.next());
+                let at = |e: f64| {
+                    let mut c2 = cfg.clone();
+                    c2.S_JK[i] = Rotation3::new(d * e).into_inner() * cfg.S_JK[i];
+                    let mut t = vec![0.0; 54];
+                    add_passive_moments(&m, &c2, &y, &props, &mut t);
+                    Vector3::new(t[3 * i + 3], t[3 * i + 4], t[3 * i + 5])
+                };
+                let fd = (at(eps) - at(-eps)) / (2.0 * eps);
+                let expected = -k[i] * d;
+                assert!(
+                    (fd - expected).norm() < 2e-3 * expected.norm(),
+                    "case {case} body {}: {fd} vs {expected}",
+                    i + 1
+                );
+                assert!(expected.norm() > 1.0, "case {case} body {}", i + 1);
+            }
+        }
+    }
+
+    #[test]
+    fn a_knee_flexed_past_ninety_degrees_is_limited_about_its_flexion_axis() {
+        // A knee (body 13) flexed 120° about Y, range [0, 140]° in flexion and ±5°, ±10°
+        // elsewhere: within its range with limits in Y, X, Z order. In Huston's X, Y, Z order
+        // the same rotation reads α = γ = 180°, β = 60°, past the α and γ limits.
+        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let limits = |sequence| AngleLimits {
+            lower: [-5f64.to_radians(), 0.0, -10f64.to_radians()],
+            upper: [5f64.to_radians(), 140f64.to_radians(), 10f64.to_radians()],
+            stiffness: 300.0,
+            damping: 0.0,
+            sequence,
+        };
+        let moment = |sequence, flexion: f64| {
+            let mut props = vec![None; 17];
+            props[12] = Some(JointProperties {
+                limits: Some(limits(sequence)),
+                ..Default::default()
+            });
+            let mut cfg = Configuration::from_coordinates(&m, &[0.0; 54]).unwrap();
+            cfg.S_JK[12] = crate::rotation::Axis::Y.rotation_matrix(flexion.to_radians());
+            let mut tau = vec![0.0; 54];
+            add_passive_moments(&m, &cfg, &[0.0; 54], &props, &mut tau);
+            Vector3::new(tau[39], tau[40], tau[41])
+        };
+        assert_eq!(moment(Sequence::YXZ, 120.0), Vector3::zeros());
+        assert!(moment(Sequence::XYZ, 120.0).norm() > 100.0);
+        // 10° past the flexion limit: 300 N m/rad back about Y.
+        let back = moment(Sequence::YXZ, 150.0);
+        let expected = Vector3::new(0.0, -300.0 * 10f64.to_radians(), 0.0);
+        assert!((back - expected).norm() < 1e-9, "{back}");
     }
 }

@@ -52,44 +52,67 @@ impl Default for Ground {
 /// The force of the ground on a sphere whose lowest point is at `p` moving with `v` (R),
 /// and the penetration depth.
 pub fn ground_force(g: &Ground, p: &Vector3<f64>, v: &Vector3<f64>) -> (Vector3<f64>, f64) {
-    let depth = -p.z;
-    if depth <= 0.0 {
-        return (Vector3::zeros(), 0.0);
-    }
-    let rate = -v.z;
-    let fn_ = (g.stiffness * depth.powf(g.exponent) * (1.0 + 1.5 * g.damping * rate)).max(0.0);
-    let vt = Vector3::new(v.x, v.y, 0.0);
-    let s = vt.norm();
-    let ft = if s > 0.0 {
-        -vt / s * (g.friction * fn_ * (s / g.slip_speed).tanh())
-    } else {
-        Vector3::zeros()
-    };
-    (Vector3::new(ft.x, ft.y, fn_), depth)
+    let c = ground_contact(g, p, v);
+    (c.force, c.depth)
 }
 
-/// The damping C = -∂F/∂v_P (3x3, N s/m, in R) of the contact force at P, for linearly implicit
-/// integration: the normal damping ∂F_n/∂δ̇ = 3/2 c k δ^n on zz (when F_n > 0), and the
-/// friction's μ F_n (ψ (I - t tᵀ) + φ' t tᵀ) on the horizontal block, with t = v_t/|v_t|,
-/// φ(s) = tanh(s/v_s), ψ = φ/s (μ F_n / v_s I at rest). The coupling of friction to the normal
-/// speed is left out, so that C is symmetric and positive semi-definite. Zero without contact.
-pub fn ground_damping(g: &Ground, p: &Vector3<f64>, v: &Vector3<f64>) -> Matrix3<f64> {
+/// A contact's force and its derivatives, for linearly implicit integration
+/// ([`ground_contact`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GroundContact {
+    /// The force of the ground on the sphere at its lowest point P, N (R components).
+    pub force: Vector3<f64>,
+    /// The penetration δ, m (zero without contact).
+    pub depth: f64,
+    /// C = -∂F/∂v_P, N s/m (R).
+    pub damping: Matrix3<f64>,
+    /// K = -∂F/∂p_P, N/m (R).
+    pub stiffness: Matrix3<f64>,
+}
+
+/// [`ground_force`] and its derivatives at P, computed together.
+///
+/// The damping C = -∂F/∂v_P (3x3, N s/m, in R): the normal damping ∂F_n/∂δ̇ = 3/2 c k δ^n on
+/// zz (when F_n > 0), and the friction's μ F_n (ψ (I - t tᵀ) + φ' t tᵀ) on the horizontal
+/// block, with t = v_t/|v_t|, φ(s) = tanh(s/v_s), ψ = φ/s (μ F_n / v_s I at rest). The
+/// coupling of friction to the normal speed is left out, so that C is symmetric and positive
+/// semi-definite.
+///
+/// The stiffness K = -∂F/∂p_P: the normal ∂F_n/∂δ = n k δ^(n-1) (1 + 3/2 c δ̇) on zz (when
+/// F_n > 0); the friction's dependence on the depth (through F_n) is left out likewise.
+/// All zero without contact.
+pub fn ground_contact(g: &Ground, p: &Vector3<f64>, v: &Vector3<f64>) -> GroundContact {
+    let mut out = GroundContact {
+        force: Vector3::zeros(),
+        depth: 0.0,
+        damping: Matrix3::zeros(),
+        stiffness: Matrix3::zeros(),
+    };
     let depth = -p.z;
-    let mut c = Matrix3::zeros();
     if depth <= 0.0 {
-        return c;
+        return out;
     }
+    out.depth = depth;
     let spring = g.stiffness * depth.powf(g.exponent);
-    let fn_ = spring * (1.0 + 1.5 * g.damping * (-v.z));
+    let factor = 1.0 + 1.5 * g.damping * (-v.z);
+    let fn_ = spring * factor;
     if fn_ <= 0.0 {
-        return c;
+        return out;
     }
+    let c = &mut out.damping;
     c[(2, 2)] = 1.5 * g.damping * spring;
+    out.stiffness[(2, 2)] = g.exponent * spring / depth * factor;
     let vs = g.slip_speed;
     let s = (v.x * v.x + v.y * v.y).sqrt();
     let mu_n = g.friction * fn_;
+    let th = (s / vs).tanh();
+    out.force = if s > 0.0 {
+        let ft = -Vector3::new(v.x, v.y, 0.0) / s * (mu_n * th);
+        Vector3::new(ft.x, ft.y, fn_)
+    } else {
+        Vector3::new(0.0, 0.0, fn_)
+    };
     if s > 1e-9 * vs {
-        let th = (s / vs).tanh();
         let t = nalgebra::Vector2::new(v.x, v.y) / s;
         let tt = t * t.transpose();
         let blk =
@@ -99,7 +122,7 @@ pub fn ground_damping(g: &Ground, p: &Vector3<f64>, v: &Vector3<f64>) -> Matrix3
         c[(0, 0)] = mu_n / vs;
         c[(1, 1)] = mu_n / vs;
     }
-    c
+    out
 }
 
 /// The default contact set of a 17-segment model with Huston's numbering and the built-in
@@ -220,7 +243,7 @@ mod tests {
             Vector3::new(0.0, 0.0, 0.05),
             Vector3::new(1.0, 0.5, 0.0),
         ] {
-            let c = ground_damping(&g, &p, &v);
+            let c = ground_contact(&g, &p, &v).damping;
             let eps = 1e-7;
             for col in 0..3 {
                 let (mut vp, mut vm) = (v, v);
@@ -240,8 +263,40 @@ mod tests {
             assert_eq!(c, c.transpose());
         }
         assert_eq!(
-            ground_damping(&g, &Vector3::new(0.0, 0.0, 0.01), &Vector3::zeros()),
+            ground_contact(&g, &Vector3::new(0.0, 0.0, 0.01), &Vector3::zeros()).damping,
             Matrix3::zeros()
         );
+    }
+
+    #[test]
+    fn stiffness_is_the_position_derivative_of_the_normal_force() {
+        // K = -∂F/∂p by central differences: F_z in p_z; F does not change with the
+        // horizontal position; the friction's depth dependence is left out of K.
+        let g = Ground::default();
+        for (p, v) in [
+            (
+                Vector3::new(0.1, 0.2, -0.004),
+                Vector3::new(0.03, -0.02, -0.1),
+            ),
+            (
+                Vector3::new(0.0, 0.0, -0.0005),
+                Vector3::new(0.0, 0.0, 0.05),
+            ),
+            (Vector3::new(-0.3, 0.0, -0.01), Vector3::zeros()),
+        ] {
+            let c = ground_contact(&g, &p, &v);
+            assert_eq!((c.force, c.depth), ground_force(&g, &p, &v));
+            let eps = 1e-8;
+            let (mut pp, mut pm) = (p, p);
+            pp.z += eps;
+            pm.z -= eps;
+            let fd = -(ground_force(&g, &pp, &v).0.z - ground_force(&g, &pm, &v).0.z) / (2.0 * eps);
+            let k = c.stiffness[(2, 2)];
+            assert!((fd - k).abs() < 1e-6 * fd.abs(), "p {p:?}: {k} vs {fd}");
+            assert!(k > 0.0);
+            let mut off = c.stiffness;
+            off[(2, 2)] = 0.0;
+            assert_eq!(off, Matrix3::zeros());
+        }
     }
 }

@@ -145,6 +145,7 @@ struct RawJoint {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawLimits {
+    sequence: Option<String>,
     alpha: Option<Vec<f64>>,
     beta: Option<Vec<f64>>,
     gamma: Option<Vec<f64>>,
@@ -636,7 +637,19 @@ fn joint_props(r: &RawJoint, af: f64) -> Result<JointProperties, String> {
             upper: [f64::INFINITY; 3],
             stiffness: positive(r.limit_stiffness, 200.0, "limit_stiffness")?,
             damping: nonneg(Some(r.limit_damping.unwrap_or(5.0)), "limit_damping")?,
+            sequence: crate::rotation::Sequence::XYZ,
         };
+        if let Some(text) = &l.sequence {
+            match text.parse::<crate::rotation::Sequence>() {
+                Ok(s) if s.is_tait_bryan() => lim.sequence = s,
+                _ => {
+                    return Err(format!(
+                        "limits.sequence must be one of xyz, xzy, yxz, yzx, zxy, zyx (the order \
+                         of the rotations about X, Y, Z), not \"{text}\""
+                    ))
+                }
+            }
+        }
         for (i, (name, v)) in [("alpha", &l.alpha), ("beta", &l.beta), ("gamma", &l.gamma)]
             .into_iter()
             .enumerate()

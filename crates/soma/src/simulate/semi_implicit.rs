@@ -1,19 +1,23 @@
-//! Semi-implicit Euler with linearly implicit damping, a fixed-step integrator for stiff,
-//! dissipative human-motion simulations (the scheme of MuJoCo's implicit integrators: Todorov,
-//! Erez and Tassa 2012, and the MuJoCo documentation, "Numerical integration").
+//! Semi-implicit Euler with linearly implicit damping and stiffness, a fixed-step integrator for
+//! stiff, dissipative human-motion simulations (the scheme of MuJoCo's implicit integrators:
+//! Todorov, Erez and Tassa 2012, and the MuJoCo documentation, "Numerical integration";
+//! extended to the stiffness terms as in backward Euler).
 //!
 //! One step of length h from (q, y):
-//! 1. a from M a = f(q, y) - h (C + Jᵀ B J) a: the equations of motion with the damping
-//!    forces of the joints (C) and of the ground contacts (B) taken at the end of the step,
-//!    linearized ([`System::rhs_implicit`], O(N) by the hybrid articulated body algorithm);
+//! 1. a from M a = f(q, y) - h K y - h (C + h K + Jᵀ (B + h K_c) J) a: the equations of motion
+//!    with the damping (C, B) and the stiffness (K of the joint springs and limits, K_c of the
+//!    ground contacts) taken at the end of the step, linearized: τ(q⁺, y⁺) ≈ τ - C h a - K h y⁺
+//!    with y⁺ = y + h a ([`System::rhs_implicit`], O(N) by the hybrid articulated body
+//!    algorithm);
 //! 2. y⁺ = y + h a;
 //! 3. q⁺ from y⁺ (symplectic Euler): O1 moves by h ẏ-free translation speeds, and each body's
 //!    quaternion is turned by the exact exponential, q⁺ = q ⊗ exp(½ h ω_K⁺), with ω_K⁺ the
 //!    relative angular velocity in Bk's frame.
 //!
-//! First order in h. The damping terms, whose time constants on the light segments (hands,
-//! feet, the shanks' axial rotation) are a few tens of microseconds, no longer limit the step:
-//! stability is then bounded by the stiffnesses (h ω < 2 for the fastest spring or contact).
+//! First order in h. On a linear spring-damper it is backward Euler, stable at any step: the
+//! damping terms, whose time constants on the light segments (hands, feet, the shanks' axial
+//! rotation) are a few tens of microseconds, and the stiff limits and contacts no longer limit
+//! the step's stability; accuracy does (see docs/scenario-format.md).
 
 use super::system::{SimError, System};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};

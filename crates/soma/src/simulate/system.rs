@@ -17,11 +17,11 @@
 // Index loops over several arrays at once read closer to the formulas than zipped iterators.
 #![allow(clippy::needless_range_loop)]
 
-use super::contact::{ground_damping, ground_force, ContactSphere, Ground};
+use super::contact::{ground_contact, ground_force, ContactSphere, Ground};
 use super::functions::TimeFunction;
 use super::record::{ContactSample, EnergySample};
 use crate::dynamics::{
-    add_passive_moments, add_passive_moments_and_damping, hybrid_dynamics_aba_unchecked,
+    add_passive_moments, add_passive_moments_and_jacobians, hybrid_dynamics_aba_unchecked,
     mass_matrix_crba, point_damping, DynamicsError, ExternalLoad, Forces, ImplicitDamping,
     JointProperties, LoadFrame, Workspace,
 };
@@ -126,6 +126,7 @@ pub struct System<'a> {
     driven: Vec<bool>,
     prescribed: Vec<bool>,
     joint_damping: Vec<Matrix3<f64>>,
+    joint_stiffness: Vec<Matrix3<f64>>,
     body_damping: Vec<Matrix6<f64>>,
 }
 
@@ -179,6 +180,7 @@ impl<'a> System<'a> {
             driven,
             prescribed,
             joint_damping: vec![Matrix3::zeros(); n],
+            joint_stiffness: vec![Matrix3::zeros(); n],
             body_damping: vec![Matrix6::zeros(); n],
         }
     }
@@ -291,8 +293,10 @@ impl<'a> System<'a> {
 
     /// Like [`System::rhs`], but the ẏ part of `dx` is the acceleration a of a linearly
     /// implicit velocity step of length h, y⁺ = y + h a: the damping of the joints (viscous,
-    /// friction, limits) and of the ground contacts (normal damping, friction) is taken at the
-    /// end of the step ([`crate::dynamics::hybrid_dynamics_aba`] with [`ImplicitDamping`]).
+    /// friction, limits) and of the ground contacts (normal damping, friction), and their
+    /// stiffness (springs, limits, the contacts' normal stiffness), are taken at the end of the
+    /// step, linearized ([`crate::dynamics::hybrid_dynamics_aba`] with [`ImplicitDamping`]
+    /// holding C + h K).
     /// The q part of `dx` is the rate at the start. Allocates nothing.
     pub fn rhs_implicit(
         &mut self,
@@ -345,15 +349,27 @@ impl<'a> System<'a> {
         update_velocities(self.model, &self.y, &mut self.ws.kin);
         // Passive joint moments.
         self.tau.fill(0.0);
-        self.elastic = if implicit.is_some() {
-            add_passive_moments_and_damping(
+        self.elastic = if let Some(h) = implicit {
+            let e = add_passive_moments_and_jacobians(
                 self.model,
                 &self.cfg,
                 &self.y,
                 &self.setup.joints,
                 &mut self.tau,
                 &mut self.joint_damping,
-            )
+                &mut self.joint_stiffness,
+            );
+            // The springs at the end of the step, linearized: τ(q⁺) ≈ τ - h K ŷ⁺ with
+            // ŷ⁺ = ŷ + h a, so -h K ŷ joins τ and h K joins the damping C.
+            for (i, k) in self.joint_stiffness.iter().enumerate() {
+                let w = Vector3::new(self.y[3 * i + 3], self.y[3 * i + 4], self.y[3 * i + 5]);
+                let dt = k * w * h;
+                for m in 0..3 {
+                    self.tau[3 * i + 3 + m] -= dt[m];
+                }
+                self.joint_damping[i] += k * h;
+            }
+            e
         } else {
             add_passive_moments(
                 self.model,
@@ -379,11 +395,18 @@ impl<'a> System<'a> {
             let center = kin.p_OOk_0[i] + kin.S_0K[i] * c.center;
             let p = center - Vector3::new(0.0, 0.0, c.radius);
             let v = kin.v_OOk_0[i] + kin.w_0K_0[i].cross(&(p - kin.p_OOk_0[i]));
-            let (f, depth) = ground_force(&self.setup.ground, &p, &v);
-            if implicit.is_some() && depth > 0.0 {
-                let c = ground_damping(&self.setup.ground, &p, &v);
-                self.body_damping[i] += point_damping(&p, &c);
-            }
+            // Implicit: the contact's damping C and stiffness K at the end of the step,
+            // linearized as for the joints: F(p⁺, v⁺) ≈ F - h K v - h (C + h K) a_P.
+            let (f, depth, applied) = if let Some(h) = implicit {
+                let g = ground_contact(&self.setup.ground, &p, &v);
+                if g.depth > 0.0 {
+                    self.body_damping[i] += point_damping(&p, &(g.damping + g.stiffness * h));
+                }
+                (g.force, g.depth, g.force - g.stiffness * v * h)
+            } else {
+                let (f, depth) = ground_force(&self.setup.ground, &p, &v);
+                (f, depth, f)
+            };
             sample.point = p;
             sample.force = f;
             sample.depth = depth;
@@ -392,7 +415,7 @@ impl<'a> System<'a> {
                 self.loads.push(ExternalLoad {
                     body: c.body,
                     p_OkP_K: S.transpose() * (p - kin.p_OOk_0[i]),
-                    force: f,
+                    force: applied,
                     moment: Vector3::zeros(),
                     frame: LoadFrame::Inertial,
                 });
