@@ -638,17 +638,11 @@ enum FreeAngle {
     Third,
 }
 
-/// Huston's Bryant angles (body-fixed X, Y, Z) of a matrix known to be a rotation (e.g. one
-/// made from a unit quaternion), without checking it: the angles of
-/// [`angles_from_matrix_lenient`] for `Sequence::XYZ`, `Convention::BodyFixed` (α zero within
-/// [`SINGULARITY_TOLERANCE`] of the singularity), and the margin cos β = hypot(S11, S12).
-/// For hot loops; anything else should use the checked functions.
-pub(crate) fn bryant_angles_unchecked(s: &Matrix3<f64>) -> ([f64; 3], f64) {
-    decompose_body_fixed(Sequence::XYZ, s, SINGULARITY_TOLERANCE, FreeAngle::First)
-}
-
-/// As [`bryant_angles_unchecked`] for any body-fixed `sequence`: the angles in the sequence's
-/// order, and the margin (|cos| of the middle angle for Tait-Bryan sequences).
+/// The body-fixed `sequence` angles of a matrix known to be a rotation (e.g. one made from a
+/// unit quaternion), without checking it: those of [`angles_from_matrix_lenient`] with
+/// `Convention::BodyFixed` (the first angle zero within [`SINGULARITY_TOLERANCE`] of the
+/// singularity), in the sequence's order, and the margin (|cos| of the middle angle for
+/// Tait-Bryan sequences). For hot loops; anything else should use the checked functions.
 pub(crate) fn body_fixed_angles_unchecked(sequence: Sequence, s: &Matrix3<f64>) -> ([f64; 3], f64) {
     decompose_body_fixed(sequence, s, SINGULARITY_TOLERANCE, FreeAngle::First)
 }

@@ -18,7 +18,7 @@
 
 use crate::kinematics::Configuration;
 use crate::model::Model;
-use crate::rotation::{body_fixed_angles_unchecked, bryant_angles_unchecked, Sequence};
+use crate::rotation::{body_fixed_angles_unchecked, Sequence, SINGULARITY_TOLERANCE};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
 /// A range-of-motion limit on the three angles of a joint: α, β, γ the rotations about Bj's
@@ -134,64 +134,50 @@ pub fn add_passive_moments_and_jacobians(
     passive(model, cfg, y, props, tau, Some(damping), Some(stiffness))
 }
 
-/// W(α, β) of Huston (11.7) and its inverse (zero within 1e-6 of the Bryant singularity) for
-/// the angles `theta` of a rotation S whose cos β is `cos_beta` = hypot(S11, S12): sin β = S13,
-/// and (sin α, cos α) = (-S23, S33) / cos β (α = 0 at the singularity, as the angles have it).
-fn bryant_rate_matrices(
-    s: &Matrix3<f64>,
-    theta: &[f64; 3],
-    cos_beta: f64,
-) -> (Matrix3<f64>, Matrix3<f64>) {
-    let sb = s[(0, 2)];
-    let cb = cos_beta;
-    let (sa, ca) = if theta[0] == 0.0 {
-        (0.0, 1.0)
-    } else {
-        (-s[(1, 2)] / cb, s[(2, 2)] / cb)
-    };
-    // Huston (11.7)
-    let w = Matrix3::new(1.0, 0.0, sb, 0.0, ca, -sa * cb, 0.0, sa, ca * cb);
-    let winv = if cb > 1e-6 {
-        // θ̇2 = cα ω2 + sα ω3, θ̇3 = (cα ω3 - sα ω2) / cβ, θ̇1 = ω1 - sβ θ̇3.
-        Matrix3::new(
-            1.0,
-            sb * sa / cb,
-            -sb * ca / cb,
-            0.0,
-            ca,
-            sa,
-            0.0,
-            -sa / cb,
-            ca / cb,
-        )
-    } else {
-        Matrix3::zeros()
-    };
-    (w, winv)
-}
-
-/// The angles of S_JK in `sequence` (in its order), W (its columns the axes of the three
-/// rotations in Bj's frame: ω̂ = W θ̇) and W⁻¹ (zero within 1e-6 of the singularity).
+/// The angles of S_JK in the Tait-Bryan `sequence` (in its order), W (its columns the axes of
+/// the three rotations in Bj's frame: ω̂ = W θ̇) and W⁻¹ (zero within 1e-6 of the
+/// singularity, where W cannot be inverted).
+///
+/// With (i, j, k) the sequence's axes and e = +1 when they are a cyclic order of (X, Y, Z),
+/// -1 otherwise, the rotations' axes are e_i, R_i(θ1) e_j = c1 e_j + e s1 e_k and
+/// R_i(θ1) R_j(θ2) e_k = e s2 e_i - e s1 c2 e_j + c1 c2 e_k. In (i, j, k) components W is
+/// Huston's (11.7) for (α, β) = (e θ1, e θ2), and its sines and cosines are read off S's
+/// entries as the decomposition has them: e s1 = -S_jk / c2, c1 = S_kk / c2, e s2 = S_ik,
+/// c2 = hypot(S_ii, S_ij) (θ1 = 0 at the singularity).
 fn limit_angles(sequence: Sequence, s: &Matrix3<f64>) -> ([f64; 3], Matrix3<f64>, Matrix3<f64>) {
-    if sequence == Sequence::XYZ {
-        let (theta, cos_beta) = bryant_angles_unchecked(s);
-        let (w, winv) = bryant_rate_matrices(s, &theta, cos_beta);
-        return (theta, w, winv);
-    }
-    let (theta, margin) = body_fixed_angles_unchecked(sequence, s);
+    let (theta, cb) = body_fixed_angles_unchecked(sequence, s);
     let [a1, a2, a3] = sequence.axes();
-    let r1 = a1.rotation_matrix(theta[0]);
-    let w = Matrix3::from_columns(&[
-        a1.unit_vector(),
-        r1 * a2.unit_vector(),
-        r1 * a2.rotation_matrix(theta[1]) * a3.unit_vector(),
-    ]);
-    let winv = if margin > 1e-6 {
-        w.try_inverse().unwrap_or_default()
+    let ax = [a1.index(), a2.index(), a3.index()];
+    let (i, j, k) = (ax[0], ax[1], ax[2]);
+    let sb = s[(i, k)];
+    let (sa, ca) = if cb >= SINGULARITY_TOLERANCE {
+        (-s[(j, k)] / cb, s[(k, k)] / cb)
     } else {
-        Matrix3::zeros()
+        (0.0, 1.0)
     };
-    (theta, w, winv)
+    // Huston (11.7), in (i, j, k) components.
+    let w = [[1.0, 0.0, sb], [0.0, ca, -sa * cb], [0.0, sa, ca * cb]];
+    let mut w_r = Matrix3::zeros();
+    let mut winv_r = Matrix3::zeros();
+    for r in 0..3 {
+        for c in 0..3 {
+            w_r[(ax[r], c)] = w[r][c];
+        }
+    }
+    if cb > 1e-6 {
+        // θ̇2 = c1 ω_j + e s1 ω_k, θ̇3 = (c1 ω_k - e s1 ω_j) / c2, θ̇1 = ω_i - e s2 θ̇3.
+        let winv = [
+            [1.0, sb * sa / cb, -sb * ca / cb],
+            [0.0, ca, sa],
+            [0.0, -sa / cb, ca / cb],
+        ];
+        for r in 0..3 {
+            for c in 0..3 {
+                winv_r[(r, ax[c])] = winv[r][c];
+            }
+        }
+    }
+    (theta, w_r, winv_r)
 }
 
 fn passive(
@@ -487,7 +473,14 @@ mod tests {
                     let small = Vector3::new(r.next(), r.next(), r.next()) * 1e-4;
                     cfg.S_JK[i] = neutral * Rotation3::new(small).into_inner();
                 } else {
-                    let sequence = [Sequence::XYZ, Sequence::YXZ, Sequence::ZXY][i % 3];
+                    let sequence = [
+                        Sequence::XYZ,
+                        Sequence::YXZ,
+                        Sequence::ZXY,
+                        Sequence::ZYX,
+                        Sequence::XZY,
+                        Sequence::YZX,
+                    ][i % 6];
                     let t = crate::rotation::body_fixed_angles_unchecked(sequence, &cfg.S_JK[i]).0;
                     // One or two of the three angles past a bound (with all three, Σ w_a
                     // (W⁻¹)_a = I would hide errors in the single terms).
