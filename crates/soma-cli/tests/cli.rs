@@ -920,6 +920,7 @@ golden!(
     "/tmp/soma-never"
 );
 golden_sim!(simulate_diverges_keeps_results, "scenarios/diverges.toml");
+golden_sim!(simulate_runs_away_keeps_results, "scenarios/runaway.toml");
 
 #[test]
 fn simulation_is_reproducible() {

@@ -197,15 +197,21 @@ fn passive(
         let mut m = Vector3::zeros();
         let mut kmat = Matrix3::zeros();
         if p.stiffness != 0.0 || p.stiffness_cubic != 0.0 {
-            let phi = rotation_vector(&(p.neutral.transpose() * s_jk));
+            // The reference configuration is the usual neutral: skip the products with it.
+            let neutral = (p.neutral != Matrix3::identity()).then_some(&p.neutral);
+            let phi = match neutral {
+                Some(n) => rotation_vector(&(n.transpose() * s_jk)),
+                None => rotation_vector(&s_jk),
+            };
             let a2 = phi.norm_squared();
             let k = p.stiffness + p.stiffness_cubic * a2;
-            m -= p.neutral * phi * k;
+            let n_phi = neutral.map_or(phi, |n| n * phi);
+            m -= n_phi * k;
             potential += 0.5 * p.stiffness * a2 + 0.25 * p.stiffness_cubic * a2 * a2;
             if stiffness.is_some() {
-                let local =
-                    Matrix3::identity() * k + phi * phi.transpose() * (2.0 * p.stiffness_cubic);
-                kmat = p.neutral * local * p.neutral.transpose();
+                // S_JN ((k + k3 |φ|²) I + 2 k3 φ φᵀ) S_JNᵀ = (k + k3 |φ|²) I + 2 k3 (S_JN φ)(S_JN φ)ᵀ.
+                kmat =
+                    Matrix3::identity() * k + n_phi * n_phi.transpose() * (2.0 * p.stiffness_cubic);
             }
         }
         m -= w * p.damping;

@@ -16,7 +16,7 @@ pub use run::{run, Method, Outcome, RunSettings};
 pub use scenario::{
     load_scenario, parse_scenario, Scenario, ScenarioError, BUILTIN_SCENARIOS, DEFAULT_SCENARIO,
 };
-pub use system::{Driver, Setup, SimError, System, TimedLoad};
+pub use system::{Driver, Setup, SimError, System, TimedLoad, MAX_SPEED};
 
 #[cfg(test)]
 mod tests;

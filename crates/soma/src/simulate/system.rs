@@ -98,6 +98,18 @@ pub enum SimError {
         /// The failure at that step.
         cause: Box<SimError>,
     },
+    /// A speed grew beyond [`MAX_SPEED`]: the run is unstable (no human motion comes near).
+    #[error("the simulation ran away at t = {t} s: the speed {coordinate} reached {value:.3e}, beyond {limit:e} (no human motion comes near: a step too large for the model's stiffness, or a force without bound); the results up to the last good output time are kept")]
+    RanAway {
+        /// Time.
+        t: f64,
+        /// The speed's name, e.g. `left_wrist.wy`.
+        coordinate: String,
+        /// Its value, m/s or rad/s.
+        value: f64,
+        /// [`MAX_SPEED`].
+        limit: f64,
+    },
     /// The adaptive step fell below the minimum.
     #[error("the step size fell to {h:e} s at t = {t} s, under the minimum {min:e} s (a stiff or diverging motion); the results so far are kept")]
     StepTooSmall {
@@ -108,6 +120,25 @@ pub enum SimError {
         /// The minimum.
         min: f64,
     },
+}
+
+/// The largest speed a simulation accepts, m/s or rad/s: a generalized speed beyond it ends the
+/// run with [`SimError::RanAway`] (a golf club's head reaches about 50 m/s, a thrower's
+/// shoulder about 100 rad/s; an unstable integration passes 1e4 within a few steps of leaving
+/// the physical range, long before the numbers overflow).
+pub const MAX_SPEED: f64 = 1e4;
+
+/// The name of generalized speed `l`: `root.vx`, ..., `<joint>.wx`, ... (the relative angular
+/// velocity's components in the lower body's frame).
+fn speed_name(model: &Model, l: usize) -> String {
+    let c = ["x", "y", "z"][l % 3];
+    match l / 3 {
+        0 => format!("root.v{c}"),
+        k => model.body(k).map_or_else(
+            || format!("speed {}", l + 1),
+            |b| format!("{}.w{c}", b.joint),
+        ),
+    }
 }
 
 /// The system ẋ = F(t, x) for a model and a setup, with all its per-evaluation storage.
@@ -320,6 +351,14 @@ impl<'a> System<'a> {
         }
         let n = self.model.len();
         let dof = 3 * n + 3;
+        if let Some(l) = x[3 + 4 * n..].iter().position(|v| v.abs() > MAX_SPEED) {
+            return Err(SimError::RanAway {
+                t,
+                coordinate: speed_name(self.model, l),
+                value: x[3 + 4 * n + l],
+                limit: MAX_SPEED,
+            });
+        }
         self.unpack(x);
         // Drivers: the ẏ they prescribe.
         self.ydot.fill(0.0);
