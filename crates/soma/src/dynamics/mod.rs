@@ -40,6 +40,7 @@ pub use passive::{
     add_passive_moments, add_passive_moments_and_damping, add_passive_moments_and_jacobians,
     rotation_vector, AngleLimits, JointProperties,
 };
+pub(crate) use passive::{passive, LimitArcs};
 pub use rnea::inverse_dynamics;
 pub use workspace::{MassMatrix, Workspace};
 

@@ -89,7 +89,7 @@ pub fn add_passive_moments(
     props: &[Option<JointProperties>],
     tau: &mut [f64],
 ) -> f64 {
-    passive(model, cfg, y, props, tau, None, None)
+    passive(model, cfg, y, props, None, tau, None, None)
 }
 
 /// [`add_passive_moments`], and also each joint's damping matrix C_k = -∂τ_k/∂ŷ_k (3x3, in the
@@ -109,7 +109,7 @@ pub fn add_passive_moments_and_damping(
     for d in damping.iter_mut() {
         *d = Matrix3::zeros();
     }
-    passive(model, cfg, y, props, tau, Some(damping), None)
+    passive(model, cfg, y, props, None, tau, Some(damping), None)
 }
 
 /// [`add_passive_moments_and_damping`], and also each joint's stiffness K_k (3x3, Bj's frame,
@@ -131,7 +131,144 @@ pub fn add_passive_moments_and_jacobians(
     for d in damping.iter_mut().chain(stiffness.iter_mut()) {
         *d = Matrix3::zeros();
     }
-    passive(model, cfg, y, props, tau, Some(damping), Some(stiffness))
+    passive(
+        model,
+        cfg,
+        y,
+        props,
+        None,
+        tau,
+        Some(damping),
+        Some(stiffness),
+    )
+}
+
+/// A margin for [`LimitArcs::within`]: it answers "within" only that far (in sines, or in
+/// cross products of directions of length cos θ2 ≥ 1.4e-3) from every bound, far beyond the
+/// rounding of the angles' decomposition, so that it never differs from the decomposed angles'
+/// comparison with the limits.
+const ARC_MARGIN: f64 = 1e-12;
+
+/// One angle's range as a quick test on the direction (cos θ, sin θ) of that angle, read off
+/// S_JK without trigonometry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Arc {
+    /// Every value is within (a range that covers the angle's whole domain).
+    All,
+    /// Outer angle in (-π, π]: within when the direction lies strictly inside one of the arcs
+    /// from (cos a, sin a) to (cos b, sin b), counterclockwise, each at most π wide.
+    Directions { n: usize, ends: [[f64; 4]; 2] },
+    /// Middle angle in [-π/2, π/2]: within when sin lo < sin θ < sin hi.
+    Sines { lo: f64, hi: f64 },
+    /// The range holds no value of the domain: never answered "within".
+    Never,
+}
+
+impl Arc {
+    fn outer(lo: f64, hi: f64) -> Arc {
+        use std::f64::consts::PI;
+        let (lo, hi) = (lo.max(-PI), hi.min(PI));
+        if lo <= -PI && hi >= PI {
+            return Arc::All;
+        }
+        if lo >= hi {
+            return Arc::Never;
+        }
+        let end = |a: f64, b: f64| {
+            let (sa, ca) = a.sin_cos();
+            let (sb, cb) = b.sin_cos();
+            [ca, sa, cb, sb]
+        };
+        if hi - lo <= PI {
+            Arc::Directions {
+                n: 1,
+                ends: [end(lo, hi), [0.0; 4]],
+            }
+        } else {
+            let mid = 0.5 * (lo + hi);
+            Arc::Directions {
+                n: 2,
+                ends: [end(lo, mid), end(mid, hi)],
+            }
+        }
+    }
+
+    fn middle(lo: f64, hi: f64) -> Arc {
+        use std::f64::consts::FRAC_PI_2;
+        let (lo, hi) = (lo.max(-FRAC_PI_2), hi.min(FRAC_PI_2));
+        if lo <= -FRAC_PI_2 && hi >= FRAC_PI_2 {
+            Arc::All
+        } else if lo >= hi {
+            Arc::Never
+        } else {
+            Arc::Sines {
+                lo: lo.sin(),
+                hi: hi.sin(),
+            }
+        }
+    }
+
+    /// Whether the angle of direction (x, y) (for an outer angle) or of sine y (for the middle
+    /// one) is certainly within the range.
+    fn within(&self, x: f64, y: f64) -> bool {
+        match self {
+            Arc::All => true,
+            Arc::Never => false,
+            Arc::Sines { lo, hi } => *lo + ARC_MARGIN < y && y < *hi - ARC_MARGIN,
+            Arc::Directions { n, ends } => ends[..*n].iter().any(|[ca, sa, cb, sb]| {
+                ca * y - sa * x > ARC_MARGIN && cb * y - sb * x < -ARC_MARGIN
+            }),
+        }
+    }
+}
+
+/// A joint's range-of-motion limits prepared for a quick test: whether all three angles are
+/// within their limits, read off S_JK's entries without the decomposition's arc tangents.
+/// Made once per simulation ([`LimitArcs::new`]); [`passive`] skips the angles of a joint
+/// whose test passes (its limits then apply no moment).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct LimitArcs {
+    /// (i, j, k): the sequence's axes; e = ±1 its handedness.
+    axes: [usize; 3],
+    e: f64,
+    /// The three angles' ranges, in the sequence's order.
+    arcs: [Arc; 3],
+}
+
+impl LimitArcs {
+    pub(crate) fn new(l: &AngleLimits) -> LimitArcs {
+        let [a1, a2, a3] = l.sequence.axes();
+        let axes = [a1.index(), a2.index(), a3.index()];
+        let e = if (axes[0] + 1) % 3 == axes[1] {
+            1.0
+        } else {
+            -1.0
+        };
+        let range = |a: usize| (l.lower[axes[a]], l.upper[axes[a]]);
+        LimitArcs {
+            axes,
+            e,
+            arcs: [
+                Arc::outer(range(0).0, range(0).1),
+                Arc::middle(range(1).0, range(1).1),
+                Arc::outer(range(2).0, range(2).1),
+            ],
+        }
+    }
+
+    /// Whether every angle of the rotation S_JK is certainly within its limits. The
+    /// decomposition's angles are θ1 = atan2(-e S_jk, S_kk), θ2 = atan2(e S_ik, cos θ2),
+    /// θ3 = atan2(-e S_ij, S_ii) (see [`limit_angles`]); near the singularity (|sin θ2| within
+    /// 1e-6 of 1) this answers no.
+    pub(crate) fn within(&self, s: &Matrix3<f64>) -> bool {
+        let [i, j, k] = self.axes;
+        let e = self.e;
+        let s2 = e * s[(i, k)];
+        s2.abs() < 1.0 - 1e-6
+            && self.arcs[1].within(0.0, s2)
+            && self.arcs[0].within(s[(k, k)], -e * s[(j, k)])
+            && self.arcs[2].within(s[(i, i)], -e * s[(i, j)])
+    }
 }
 
 /// The angles of S_JK in the Tait-Bryan `sequence` (in its order), W (its columns the axes of
@@ -180,11 +317,18 @@ fn limit_angles(sequence: Sequence, s: &Matrix3<f64>) -> ([f64; 3], Matrix3<f64>
     (theta, w_r, winv_r)
 }
 
-fn passive(
+/// The passive moments into `tau`, and C_k and K_k into `damping` and `stiffness` when given
+/// (see [`add_passive_moments_and_jacobians`]; entries of joints without properties are left
+/// as they are). `arcs[k-1]` (optional), made by [`LimitArcs::new`] from body k's limits, lets
+/// a joint whose angles are all well within their limits skip the angles' decomposition.
+/// Returns the springs' potential energy, J. Allocates nothing.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn passive(
     model: &Model,
     cfg: &Configuration,
     y: &[f64],
     props: &[Option<JointProperties>],
+    arcs: Option<&[Option<LimitArcs>]>,
     tau: &mut [f64],
     mut damping: Option<&mut [Matrix3<f64>]>,
     mut stiffness: Option<&mut [Matrix3<f64>]>,
@@ -232,7 +376,12 @@ fn passive(
                 c += Matrix3::identity() * (p.friction / ws);
             }
         }
-        if let Some(l) = &p.limits {
+        let within = || {
+            arcs.and_then(|a| a.get(i))
+                .and_then(|a| a.as_ref())
+                .is_some_and(|a| a.within(&s_jk))
+        };
+        if let Some(l) = p.limits.as_ref().filter(|_| !within()) {
             // S_JK comes from a configuration, whose matrices are rotations.
             let (theta, wm, winv) = limit_angles(l.sequence, &s_jk);
             if theta.iter().all(|t| t.is_finite()) {
@@ -558,5 +707,72 @@ mod tests {
         let back = moment(Sequence::YXZ, 150.0);
         let expected = Vector3::new(0.0, -300.0 * 10f64.to_radians(), 0.0);
         assert!((back - expected).norm() < 1e-9, "{back}");
+    }
+
+    #[test]
+    fn the_quick_limit_test_changes_nothing() {
+        // With and without the prepared arcs, moments, C and K are identical, bit for bit, on
+        // random postures and random limits of every sequence (narrow, wide, one-sided, beyond
+        // the angles' domains); and the quick test does answer "within" and "not within".
+        use std::f64::consts::PI;
+        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let sequences = [
+            Sequence::XYZ,
+            Sequence::YXZ,
+            Sequence::ZXY,
+            Sequence::ZYX,
+            Sequence::XZY,
+            Sequence::YZX,
+        ];
+        let mut r = crate::test_util::Lcg(7);
+        let (mut within, mut not_within) = (0, 0);
+        for trial in 0..400 {
+            let props: Vec<Option<JointProperties>> = (0..17)
+                .map(|k| {
+                    let mut lower = [0.0; 3];
+                    let mut upper = [0.0; 3];
+                    for a in 0..3 {
+                        let c = [0.2, 0.5, 1.2][trial % 3] * PI * r.next();
+                        let w = (1.0 + r.next()) * [0.8, 1.5, 3.5][(k + a + trial) % 3];
+                        lower[a] = if r.next() > 0.8 { f64::NEG_INFINITY } else { c - w };
+                        upper[a] = if r.next() > 0.8 { f64::INFINITY } else { c + w };
+                    }
+                    Some(JointProperties {
+                        damping: 0.5,
+                        limits: Some(AngleLimits {
+                            lower,
+                            upper,
+                            stiffness: 300.0,
+                            damping: 10.0,
+                            sequence: sequences[(k + trial) % 6],
+                        }),
+                        ..Default::default()
+                    })
+                })
+                .collect();
+            let arcs: Vec<Option<LimitArcs>> = props
+                .iter()
+                .map(|p| p.and_then(|p| p.limits).map(|l| LimitArcs::new(&l)))
+                .collect();
+            let scale = [0.3, 1.0, 3.0][trial % 3];
+            let cfg = Configuration::from_coordinates(&m, &r.vec(54, scale)).unwrap();
+            let y = r.vec(54, 1.0);
+            let run = |arcs: Option<&[Option<LimitArcs>]>| {
+                let mut tau = vec![0.0; 54];
+                let mut c = vec![Matrix3::zeros(); 17];
+                let mut k = vec![Matrix3::zeros(); 17];
+                passive(&m, &cfg, &y, &props, arcs, &mut tau, Some(&mut c), Some(&mut k));
+                (tau, c, k)
+            };
+            assert_eq!(run(None), run(Some(&arcs)), "trial {trial}");
+            for (a, s) in arcs.iter().zip(&cfg.S_JK) {
+                if a.unwrap().within(s) {
+                    within += 1;
+                } else {
+                    not_within += 1;
+                }
+            }
+        }
+        assert!(within > 500 && not_within > 500, "{within} {not_within}");
     }
 }

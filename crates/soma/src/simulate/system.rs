@@ -21,9 +21,8 @@ use super::contact::{ground_contact, ground_force, ContactSphere, Ground};
 use super::functions::TimeFunction;
 use super::record::{ContactSample, EnergySample};
 use crate::dynamics::{
-    add_passive_moments, add_passive_moments_and_jacobians, hybrid_dynamics_aba_unchecked,
-    mass_matrix_crba, point_damping, DynamicsError, ExternalLoad, Forces, ImplicitDamping,
-    JointProperties, LoadFrame, Workspace,
+    hybrid_dynamics_aba_unchecked, mass_matrix_crba, passive, point_damping, DynamicsError,
+    ExternalLoad, Forces, ImplicitDamping, JointProperties, LimitArcs, LoadFrame, Workspace,
 };
 use crate::kinematics::{momenta, update_positions, update_velocities, Configuration};
 use crate::model::{Model, RootJoint};
@@ -159,6 +158,8 @@ pub struct System<'a> {
     joint_damping: Vec<Matrix3<f64>>,
     joint_stiffness: Vec<Matrix3<f64>>,
     body_damping: Vec<Matrix6<f64>>,
+    /// The joints' limits prepared for the quick within-limits test.
+    limit_arcs: Vec<Option<LimitArcs>>,
 }
 
 /// Length of the state vector for N bodies.
@@ -213,6 +214,11 @@ impl<'a> System<'a> {
             joint_damping: vec![Matrix3::zeros(); n],
             joint_stiffness: vec![Matrix3::zeros(); n],
             body_damping: vec![Matrix6::zeros(); n],
+            limit_arcs: setup
+                .joints
+                .iter()
+                .map(|p| p.and_then(|p| p.limits).map(|l| LimitArcs::new(&l)))
+                .collect(),
         }
     }
 
@@ -389,14 +395,17 @@ impl<'a> System<'a> {
         // Passive joint moments.
         self.tau.fill(0.0);
         self.elastic = if let Some(h) = implicit {
-            let e = add_passive_moments_and_jacobians(
+            self.joint_damping.fill(Matrix3::zeros());
+            self.joint_stiffness.fill(Matrix3::zeros());
+            let e = passive(
                 self.model,
                 &self.cfg,
                 &self.y,
                 &self.setup.joints,
+                Some(&self.limit_arcs),
                 &mut self.tau,
-                &mut self.joint_damping,
-                &mut self.joint_stiffness,
+                Some(&mut self.joint_damping),
+                Some(&mut self.joint_stiffness),
             );
             // The springs at the end of the step, linearized: τ(q⁺) ≈ τ - h K ŷ⁺ with
             // ŷ⁺ = ŷ + h a, so -h K ŷ joins τ and h K joins the damping C.
@@ -410,12 +419,15 @@ impl<'a> System<'a> {
             }
             e
         } else {
-            add_passive_moments(
+            passive(
                 self.model,
                 &self.cfg,
                 &self.y,
                 &self.setup.joints,
+                Some(&self.limit_arcs),
                 &mut self.tau,
+                None,
+                None,
             )
         };
         if implicit.is_some() {
