@@ -344,9 +344,9 @@ impl Stream {
         })
     }
 
-    fn write(&mut self, text: &str) -> Result<(), OutputError> {
+    fn write(&mut self, bytes: &[u8]) -> Result<(), OutputError> {
         self.w
-            .write_all(text.as_bytes())
+            .write_all(bytes)
             .map_err(|e| io_err(&self.partial, "write", e))
     }
 
@@ -388,17 +388,16 @@ fn write_atomic(dir: &Path, name: &str, bytes: &[u8]) -> Result<(), OutputError>
     fs::rename(&partial, &path).map_err(|e| io_err(&path, "rename into", e))
 }
 
-/// A value in the files' number format.
-fn push_num(line: &mut String, sep: char, v: f64) {
+/// A value in the files' number format (`{:.9e}`), after the separator `sep`.
+fn push_num(line: &mut Vec<u8>, sep: u8, v: f64) {
     let v = v + 0.0; // -0 is written as 0
     line.push(sep);
     super::sci::push_sci9(line, v);
 }
 
-/// A time in the files' time format.
-fn push_time(line: &mut String, t: f64) {
-    let t = t + 0.0;
-    let _ = write!(line, "{t:.9}");
+/// A time in the files' time format (`{:.9}`).
+fn push_time(line: &mut Vec<u8>, t: f64) {
+    super::sci::push_fixed9(line, t + 0.0);
 }
 
 /// One bucket of an envelope: its lowest and highest point (t, v).
@@ -556,7 +555,10 @@ pub struct OutputFolder {
     contacts: Stream,
     energy: Stream,
     momentum: Stream,
-    line: String,
+    /// The row being written.
+    line: Vec<u8>,
+    /// The trajectory's Bryant angles (deg) of the sample, each after a ','.
+    angles: Vec<u8>,
     stats: Stats,
     plots: Plots,
     broken: Option<(PathBuf, String)>,
@@ -606,7 +608,7 @@ impl OutputFolder {
             let _ = write!(line, ",{name}");
         }
         line.push('\n');
-        trajectory.write(&line)?;
+        trajectory.write(line.as_bytes())?;
 
         let mut mot_body = Stream::open(dir, MOT_BODY)?;
         line.clear();
@@ -615,7 +617,7 @@ impl OutputFolder {
             let _ = write!(line, "\t{name}");
         }
         line.push('\n');
-        mot_body.write(&line)?;
+        mot_body.write(line.as_bytes())?;
 
         let mut joint_moments = Stream::open(dir, "joint_moments.csv")?;
         line.clear();
@@ -629,17 +631,17 @@ impl OutputFolder {
             let _ = write!(line, ",{name}_driver_{unit}");
         }
         line.push('\n');
-        joint_moments.write(&line)?;
+        joint_moments.write(line.as_bytes())?;
 
         // Its header needs the contacts' names: written at the first sample.
         let contacts = Stream::open(dir, "contacts.csv")?;
 
         let mut energy = Stream::open(dir, "energy.csv")?;
-        energy.write("time_s,kinetic_J,potential_J,elastic_J,total_J,drift_rel\n")?;
+        energy.write(b"time_s,kinetic_J,potential_J,elastic_J,total_J,drift_rel\n")?;
 
         let mut momentum = Stream::open(dir, "momentum.csv")?;
         momentum.write(
-            "time_s,com.x_m,com.y_m,com.z_m,p.x_kgmps,p.y_kgmps,p.z_kgmps,\
+            b"time_s,com.x_m,com.y_m,com.z_m,p.x_kgmps,p.y_kgmps,p.z_kgmps,\
              h.x_kgm2ps,h.y_kgm2ps,h.z_kgm2ps,h.norm_kgm2ps\n",
         )?;
 
@@ -691,7 +693,8 @@ impl OutputFolder {
             contacts,
             energy,
             momentum,
-            line,
+            line: Vec::with_capacity(line.capacity()),
+            angles: Vec::with_capacity(16 * n),
             stats,
             plots,
             broken: None,
@@ -783,16 +786,14 @@ impl OutputFolder {
             })
             .collect();
         self.plots.contact_fz = s.contacts.iter().map(|_| Envelope::new()).collect();
-        let line = &mut self.line;
-        line.clear();
-        line.push_str("time_s");
+        let mut line = String::from("time_s");
         for c in &self.contact_names {
             for col in ["fx_N", "fy_N", "fz_N", "px_m", "py_m", "pz_m", "depth_m"] {
                 let _ = write!(line, ",{c}.{col}");
             }
         }
         line.push_str(CONTACTS_TOTAL_HEADER);
-        self.contacts.write(line)?;
+        self.contacts.write(line.as_bytes())?;
         self.stats.t_first = Some(s.t);
         self.stats.e0 = Some(s.energy.total);
         self.stats.com_first = Some(s.mass_center);
@@ -802,17 +803,24 @@ impl OutputFolder {
     fn write_rows(&mut self, s: &Sample) -> Result<(), OutputError> {
         let t = s.t;
         let line = &mut self.line;
+        // The angles (deg) appear in both trajectory files: formatted once.
+        let angles = &mut self.angles;
+        angles.clear();
+        for &v in &s.q[3..] {
+            push_num(angles, b',', v.to_degrees());
+        }
 
         // trajectory.csv
         line.clear();
         push_time(line, t);
-        for (i, &v) in s.q.iter().enumerate() {
-            push_num(line, ',', if i < 3 { v } else { v.to_degrees() });
+        for &v in &s.q[..3] {
+            push_num(line, b',', v);
         }
+        line.extend_from_slice(angles);
         for &v in s.y {
-            push_num(line, ',', v);
+            push_num(line, b',', v);
         }
-        line.push('\n');
+        line.push(b'\n');
         self.trajectory.write(line)?;
 
         // trajectory.mot: root position mapped to OpenSim's axes (see `to_opensim`).
@@ -820,30 +828,35 @@ impl OutputFolder {
         push_time(line, t);
         let r = to_opensim(Vector3::new(s.q[0], s.q[1], s.q[2]));
         for v in r.iter() {
-            push_num(line, '\t', *v);
+            push_num(line, b'\t', *v);
         }
-        for &v in &s.q[3..] {
-            push_num(line, '\t', v.to_degrees());
+        let start = line.len();
+        line.extend_from_slice(angles);
+        // Numbers have no ',': only the separators change.
+        for c in &mut line[start..] {
+            if *c == b',' {
+                *c = b'\t';
+            }
         }
-        line.push('\n');
+        line.push(b'\n');
         self.mot_body.write(line)?;
 
         // joint_moments.csv
         line.clear();
         push_time(line, t);
         for &v in s.joint_moments {
-            push_num(line, ',', v);
+            push_num(line, b',', v);
         }
         if s.driver_moments.is_empty() {
             for _ in 0..self.n {
-                push_num(line, ',', 0.0);
+                push_num(line, b',', 0.0);
             }
         } else {
             for &v in s.driver_moments {
-                push_num(line, ',', v);
+                push_num(line, b',', v);
             }
         }
-        line.push('\n');
+        line.push(b'\n');
         self.joint_moments.write(line)?;
 
         // contacts.csv
@@ -852,15 +865,15 @@ impl OutputFolder {
         let mut total = Vector3::zeros();
         for c in s.contacts {
             for v in c.force.iter().chain(c.point.iter()) {
-                push_num(line, ',', *v);
+                push_num(line, b',', *v);
             }
-            push_num(line, ',', c.depth);
+            push_num(line, b',', c.depth);
             total += c.force;
         }
         for v in total.iter() {
-            push_num(line, ',', *v);
+            push_num(line, b',', *v);
         }
-        line.push('\n');
+        line.push(b'\n');
         self.contacts.write(line)?;
 
         // energy.csv
@@ -869,9 +882,9 @@ impl OutputFolder {
         line.clear();
         push_time(line, t);
         for v in [e.kinetic, e.potential, e.elastic, e.total, drift] {
-            push_num(line, ',', v);
+            push_num(line, b',', v);
         }
-        line.push('\n');
+        line.push(b'\n');
         self.energy.write(line)?;
 
         // momentum.csv
@@ -884,10 +897,10 @@ impl OutputFolder {
             .chain(s.linear_momentum.iter())
             .chain(h.iter())
         {
-            push_num(line, ',', *v);
+            push_num(line, b',', *v);
         }
-        push_num(line, ',', h.norm());
-        line.push('\n');
+        push_num(line, b',', h.norm());
+        line.push(b'\n');
         self.momentum.write(line)?;
         Ok(())
     }
@@ -974,7 +987,7 @@ impl OutputFolder {
         let mut contacts = contacts;
         if stats.samples == 0 {
             // No sample named the contacts: a header without them.
-            contacts.write(&format!("time_s{CONTACTS_TOTAL_HEADER}"))?;
+            contacts.write(format!("time_s{CONTACTS_TOTAL_HEADER}").as_bytes())?;
         }
         for s in [trajectory, joint_moments, contacts, energy, momentum] {
             s.commit()?;
@@ -1153,7 +1166,7 @@ fn assemble_mot(
          angles of each body relative to its lower body, deg.\nendheader\n",
         info.model
     );
-    out.write(&header)?;
+    out.write(header.as_bytes())?;
     let mut src = File::open(&body_path).map_err(|e| io_err(&body_path, "open", e))?;
     io::copy(&mut src, &mut out.w).map_err(|e| io_err(&out.partial, "write", e))?;
     drop(src);

@@ -1,189 +1,457 @@
-//! Fast scientific notation with 10 significant digits, the same text as Rust's `{:.9e}`.
+//! Fast decimal formatting of the results files' numbers: the same text as Rust's `{:.9e}`
+//! (10 significant digits, [`push_sci9`]) and `{:.9}` (9 decimals, [`push_fixed9`]).
 //!
 //! The results files print hundreds of numbers per output sample; the standard library's exact
-//! formatting of `{:.9e}` costs more than the dynamics of a step. This formats the shortest
-//! round-trip decimal D of v (Żmij, the `zmij` crate: shortest, and the closest to v among the
-//! shortest) and rounds D to 10 significant digits. That equals the exact rounding of v
-//! except when D itself lies on a rounding boundary (11 significant digits ending in 5), where
-//! v may lie on either side: then the standard library formats it. Checked against `{:.9e}`
-//! on millions of values in the tests.
+//! formatting costs more than the dynamics of a step. Both functions scale |v| by exact powers
+//! of ten in floating point, bound the rounding error of that scaling, and round the scaled
+//! value to an integer only when it is unambiguously away from a half (the only place where
+//! an error can change the result). When it is not (about one value in 10^5), and for the
+//! values the scaling does not cover (zero is written directly; subnormal, non-finite and
+//! extreme values), the standard library's exact formatting writes the value.
+//!
+//! Error bound of [`push_sci9`]. Let a = |v| (normal) and x = a 10^k exactly, k chosen so that
+//! x lies in [10^9, 10^10) (or just outside, see below). 10^j is an exact double for
+//! 0 <= j <= 22; x is computed as m = fl(a 10^k) (k <= 22), fl(fl(a 10^22) 10^(k-22))
+//! (k <= 44), or the same with divisions for k < 0. Every operation is correctly rounded
+//! with a normal result, so m = x (1 + d1)(1 + d2), |di| <= u = 2^-53, and
+//! |m - x| <= |x| (2u + u^2) < 1.0001e10 * 2.3e-16 < 2.5e-6 (m is at most just above 10^10).
+//! The fraction f = m - floor(m) is exact (Sterbenz). If |f - 1/2| > [`TOL`] = 1e-5 > 2.5e-6,
+//! x rounds to the same integer as m, i.e. floor(m) + (f > 1/2). The decimal exponent is
+//! first estimated from the binary exponent e2 (floor(e2 log10 2), either the exponent of a or
+//! one less); when m lands outside [10^9, 10^10) the scaling is redone once from a with the
+//! next k. Near the ends of the decade (x within 2.5e-6 of 10^9 or 10^10) m can be just
+//! outside it; both sides then round to 10^9 or 10^10, which is written as 1.000000000 with
+//! the exponent raised, the same text as the exact rounding on either side (the halfway points
+//! of the neighbouring decade are 0.05 and 0.5 away). Checked against `{:.9e}` on tens of
+//! millions of values in the tests.
+//!
+//! Error bound of [`push_fixed9`]: x = |t| 10^9 is computed as m = fl(|t| 10^9) (10^9 exact),
+//! so |m - x| <= u m (or <= 2^-1075 when m is subnormal, where f < 1/4 is far from a half);
+//! m is rounded to an integer only when |f - 1/2| > 2^-52 m = 2u m, and m >= 2^52 (where
+//! doubles have no fraction left) is left to the standard library.
 
-use std::fmt::Write;
+use std::io::Write;
+
+/// How far from a half the fraction of the scaled value must be (see the module's bound).
+const TOL: f64 = 1e-5;
+
+/// 10^0 ..= 10^22, all exact doubles.
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// "00" "01" ... "99".
+const PAIRS: &[u8; 200] = b"0001020304050607080910111213141516171819\
+2021222324252627282930313233343536373839\
+4041424344454647484950515253545556575859\
+6061626364656667686970717273747576777879\
+8081828384858687888990919293949596979899";
+
+/// a 10^k with one or two correctly rounded operations by exact powers of ten, |k| <= 44.
+fn scale(a: f64, k: i32) -> f64 {
+    let j = k.unsigned_abs() as usize;
+    match (k >= 0, j > 22) {
+        (true, false) => a * POW10[j],
+        (true, true) => a * 1e22 * POW10[j - 22],
+        (false, false) => a / POW10[j],
+        (false, true) => a / 1e22 / POW10[j - 22],
+    }
+}
+
+/// Write n < 10^8 as 8 digits into b[..8].
+fn eight_digits(b: &mut [u8], n: u32) {
+    let (hi, lo) = (n / 10_000, n % 10_000);
+    for (i, q) in [hi / 100, hi % 100, lo / 100, lo % 100]
+        .into_iter()
+        .enumerate()
+    {
+        let q = 2 * q as usize;
+        b[2 * i] = PAIRS[q];
+        b[2 * i + 1] = PAIRS[q + 1];
+    }
+}
+
+/// Write n < 10^9 as 9 digits into b[..9].
+fn nine_digits(b: &mut [u8], n: u32) {
+    b[0] = b'0' + (n / 100_000_000) as u8;
+    eight_digits(&mut b[1..9], n % 100_000_000);
+}
 
 /// Append v as `{:.9e}` would (e.g. `-2.387933097e-5`, `1.010600000e0`).
-pub(crate) fn push_sci9(out: &mut String, v: f64) {
-    // Subnormal numbers have fewer than 10 significant digits of precision: the argument
-    // below needs the spacing of doubles to be far below the 10th digit.
+pub(crate) fn push_sci9(out: &mut Vec<u8>, v: f64) {
     if v == 0.0 {
-        out.push_str("0.000000000e0");
+        let text: &[u8] = if v.is_sign_negative() {
+            b"-0.000000000e0"
+        } else {
+            b"0.000000000e0"
+        };
+        out.extend_from_slice(text);
         return;
     }
     if !v.is_normal() {
-        return fallback(out, v);
+        return fallback_sci(out, v);
     }
-    let mut buf = zmij::Buffer::new();
-    let text = buf.format_finite(v);
-    let bytes = text.as_bytes();
-    // Parse: sign, digits with an optional point, optional exponent.
-    let mut digits = [0u8; 40];
-    let mut nd = 0usize;
-    let mut point: Option<usize> = None;
-    let mut exp: i32 = 0;
-    let mut i = 0;
-    let negative = bytes.first() == Some(&b'-');
-    if negative {
-        i = 1;
+    let a = v.abs();
+    let e2 = ((a.to_bits() >> 52) as i32) - 1023;
+    // floor(e2 log10 2), exact for |e2| < 2600.
+    let estimate = (e2 * 78_913) >> 18;
+    if !(-34..=52).contains(&estimate) {
+        return fallback_sci(out, v);
     }
-    while i < bytes.len() {
-        match bytes[i] {
-            b'0'..=b'9' => {
-                if nd == digits.len() {
-                    return fallback(out, v);
-                }
-                digits[nd] = bytes[i] - b'0';
-                nd += 1;
-            }
-            b'.' => point = Some(nd),
-            b'e' | b'E' => {
-                match text[i + 1..].parse::<i32>() {
-                    Ok(e) => exp = e,
-                    Err(_) => return fallback(out, v),
-                }
-                break;
-            }
-            _ => return fallback(out, v),
-        }
-        i += 1;
-    }
-    let point = point.unwrap_or(nd) as i32;
-    let lead = digits[..nd].iter().take_while(|&&d| d == 0).count();
-    let mut end = nd;
-    while end > lead && digits[end - 1] == 0 {
-        end -= 1;
-    }
-    if end == lead {
-        return fallback(out, v);
-    }
-    let sig = &digits[lead..end];
-    // The decimal exponent of the first significant digit.
-    let mut e10 = point - lead as i32 - 1 + exp;
-    let mut m = [0u8; 10];
-    if sig.len() <= 10 {
-        m[..sig.len()].copy_from_slice(sig);
-    } else {
-        if sig.len() == 11 && sig[10] == 5 {
-            // D is on a boundary; v may be on either side of it.
-            return fallback(out, v);
-        }
-        m.copy_from_slice(&sig[..10]);
-        // Beyond half when the 11th digit is over 5, or 5 followed by more digits.
-        if sig[10] >= 5 {
-            let mut k = 9;
-            loop {
-                if m[k] < 9 {
-                    m[k] += 1;
-                    break;
-                }
-                m[k] = 0;
-                if k == 0 {
-                    m[0] = 1;
-                    e10 += 1;
-                    break;
-                }
-                k -= 1;
-            }
-        }
-    }
-    // sign, d.ddddddddd, e, exponent: at most 1 + 11 + 1 + 4 bytes.
-    let mut b = [0u8; 20];
-    let mut k = 0;
-    if negative {
-        b[0] = b'-';
-        k = 1;
-    }
-    b[k] = b'0' + m[0];
-    b[k + 1] = b'.';
-    k += 2;
-    for &d in &m[1..] {
-        b[k] = b'0' + d;
+    let mut k = 9 - estimate;
+    let mut m = scale(a, k);
+    if m >= 1e10 {
+        k -= 1;
+        m = scale(a, k);
+    } else if m < 1e9 {
         k += 1;
+        m = scale(a, k);
     }
-    b[k] = b'e';
-    k += 1;
+    let floor = m as u64;
+    let f = m - floor as f64;
+    if (f - 0.5).abs() <= TOL {
+        return fallback_sci(out, v);
+    }
+    let mut d = floor + u64::from(f > 0.5);
+    let mut e10 = 9 - k;
+    if d == 10_000_000_000 {
+        d = 1_000_000_000;
+        e10 += 1;
+    }
+    if !(1_000_000_000..10_000_000_000).contains(&d) {
+        // Not reachable by the bound above; kept so that a wrong digit can never be written.
+        return fallback_sci(out, v);
+    }
+    // '-', d.ddddddddd, 'e', '-', 2 exponent digits; the sign is left out for v > 0.
+    let mut b = [0u8; 17];
+    b[0] = b'-';
+    b[1] = b'0' + (d / 1_000_000_000) as u8;
+    b[2] = b'.';
+    nine_digits(&mut b[3..12], (d % 1_000_000_000) as u32);
+    b[12] = b'e';
+    let mut n = 13;
     if e10 < 0 {
-        b[k] = b'-';
-        k += 1;
+        b[13] = b'-';
+        n = 14;
     }
-    let x = e10.unsigned_abs();
-    let (d3, d2, d1) = ((x / 100) as u8, ((x / 10) % 10) as u8, (x % 10) as u8);
-    if x >= 100 {
-        b[k] = b'0' + d3;
-        k += 1;
+    // |e10| <= 54 here.
+    let x = 2 * (e10.unsigned_abs() as usize).min(99);
+    if x >= 20 {
+        b[n] = PAIRS[x];
+        n += 1;
     }
-    if x >= 10 {
-        b[k] = b'0' + d2;
-        k += 1;
-    }
-    b[k] = b'0' + d1;
-    k += 1;
-    // Only ASCII digits, signs, '.' and 'e' were written.
-    out.push_str(std::str::from_utf8(&b[..k]).unwrap_or("NaN"));
+    b[n] = PAIRS[x + 1];
+    // A copy of constant length (no call to memcpy), then the length of the text.
+    let (len, start) = (out.len(), usize::from(v > 0.0));
+    out.extend_from_slice(&b[start..start + 16]);
+    out.truncate(len + n + 1 - start);
 }
 
-fn fallback(out: &mut String, v: f64) {
+fn fallback_sci(out: &mut Vec<u8>, v: f64) {
     let _ = write!(out, "{v:.9e}");
+}
+
+/// Append t as `{:.9}` would (e.g. `0.010000000`, `-12.500000000`).
+pub(crate) fn push_fixed9(out: &mut Vec<u8>, t: f64) {
+    let m = t.abs() * 1e9;
+    // m < 2^52 (also false for NaN and infinities).
+    if m.partial_cmp(&4_503_599_627_370_496.0) != Some(std::cmp::Ordering::Less) {
+        return fallback_fixed(out, t);
+    }
+    let floor = m as u64;
+    let f = m - floor as f64;
+    if (f - 0.5).abs() <= m * f64::EPSILON {
+        return fallback_fixed(out, t);
+    }
+    let d = floor + u64::from(f > 0.5);
+    let (int, frac) = (d / 1_000_000_000, (d % 1_000_000_000) as u32);
+    // sign, up to 7 integer digits (int < 2^52 / 10^9), '.', 9 decimals.
+    let mut b = [0u8; 20];
+    let mut n = 0;
+    if t.is_sign_negative() {
+        b[0] = b'-';
+        n = 1;
+    }
+    let mut digits = [0u8; 8];
+    let mut len = 0;
+    let mut i = int;
+    loop {
+        digits[len] = b'0' + (i % 10) as u8;
+        len += 1;
+        i /= 10;
+        if i == 0 {
+            break;
+        }
+    }
+    for &c in digits[..len].iter().rev() {
+        b[n] = c;
+        n += 1;
+    }
+    b[n] = b'.';
+    nine_digits(&mut b[n + 1..n + 10], frac);
+    n += 10;
+    out.extend_from_slice(&b[..n]);
+}
+
+fn fallback_fixed(out: &mut Vec<u8>, t: f64) {
+    let _ = write!(out, "{t:.9}");
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::simulate::{load_scenario, run, Recorder, RunSettings, Sample, BUILTIN_SCENARIOS};
     use crate::test_util::Lcg;
+    use std::fmt::Write as _;
+    use std::sync::atomic::AtomicBool;
 
-    fn check(v: f64) {
-        let mut a = String::new();
-        push_sci9(&mut a, v);
-        assert_eq!(a, format!("{v:.9e}"), "{v:e}");
+    /// Compares both functions with the standard library, reusing the buffers.
+    struct Checker {
+        ours: Vec<u8>,
+        std: String,
+        checked: u64,
+    }
+
+    impl Checker {
+        fn new() -> Checker {
+            Checker {
+                ours: Vec::with_capacity(64),
+                std: String::with_capacity(1100),
+                checked: 0,
+            }
+        }
+
+        /// `ours` and the standard library's `{:.9e}` (`sci`) or `{:.9}` write the same text.
+        fn compare(&mut self, v: f64, ours: fn(&mut Vec<u8>, f64), sci: bool) {
+            self.ours.clear();
+            self.std.clear();
+            ours(&mut self.ours, v);
+            let _ = if sci {
+                write!(self.std, "{v:.9e}")
+            } else {
+                write!(self.std, "{v:.9}")
+            };
+            assert_eq!(self.ours, self.std.as_bytes(), "{v:e} ({:#x})", v.to_bits());
+            self.checked += 1;
+        }
+
+        fn sci(&mut self, v: f64) {
+            self.compare(v, push_sci9, true);
+        }
+
+        fn fixed(&mut self, t: f64) {
+            self.compare(t, push_fixed9, false);
+        }
+
+        /// v, -v and their neighbouring doubles.
+        fn sci_around(&mut self, v: f64) {
+            for w in [v, v.next_up(), v.next_down()] {
+                self.sci(w);
+                self.sci(-w);
+            }
+        }
+    }
+
+    const SPECIAL: [f64; 24] = [
+        0.0,
+        1.0,
+        1.0106,
+        2.387933097e-5,
+        9.9999999995,
+        9.99999999949,
+        9.9999999996e-7,
+        0.1,
+        1e300,
+        5e-324,
+        f64::MAX,
+        f64::MIN_POSITIVE,
+        123456789012.0,
+        0.5,
+        1.25,
+        12345678905.0,
+        1.2345678905,
+        1e-35,
+        1e53,
+        1e53 - 1e37,
+        f64::INFINITY,
+        f64::NAN,
+        1e9,
+        1e10,
+    ];
+
+    // The values below are split over several tests so that the test harness spreads them
+    // over the cores: more than 20 million values in all.
+
+    #[test]
+    fn sci9_equals_the_standard_format_on_special_values() {
+        let mut c = Checker::new();
+        for v in SPECIAL {
+            c.sci_around(v);
+        }
     }
 
     #[test]
-    fn equals_the_standard_format() {
-        for v in [
-            1.0,
-            -1.0,
-            1.0106,
-            2.387933097e-5,
-            9.9999999995,
-            9.99999999949,
-            -9.9999999996e-7,
-            0.1,
-            1e300,
-            5e-324,
-            f64::MAX,
-            f64::MIN_POSITIVE,
-            123456789012.0,
-            0.5,
-            1.25,
-            12345678905.0,
-            1.2345678905,
-        ] {
-            check(v);
-            check(-v);
-        }
+    fn sci9_equals_the_standard_format_on_random_bit_patterns() {
+        // Every exponent, subnormals, infinities and NaNs.
+        let mut c = Checker::new();
         let mut r = Lcg(99);
-        for _ in 0..300_000 {
-            let m = r.next();
-            let e = (r.next() * 30.0).round() as i32;
-            check(m * 10f64.powi(e));
-            // Short decimals (as in the data) and their neighbours.
-            let d = (m * 1e6).round() / 1e3;
-            check(d);
-            check(f64::from_bits(d.to_bits() + 1));
+        for _ in 0..5_000_000 {
+            r.next();
+            c.sci(f64::from_bits(r.0));
         }
-        for bits in (0..1_000_000u64).map(|i| i.wrapping_mul(0x9E37_79B9_7F4A_7C15)) {
-            let v = f64::from_bits(bits);
-            if v.is_finite() {
-                check(v);
+        assert_eq!(c.checked, 5_000_000);
+    }
+
+    #[test]
+    fn sci9_equals_the_standard_format_on_random_values_of_every_decade() {
+        // Uniform in [-1, 1) times 10^e, e from -37 to 53: the fast path's range and beyond.
+        let mut c = Checker::new();
+        let mut r = Lcg(5);
+        for _ in 0..7_000_000 {
+            let e = (r.next() * 45.0).round() as i32 + 8;
+            c.sci(r.next() * 10f64.powi(e));
+        }
+        assert_eq!(c.checked, 7_000_000);
+    }
+
+    #[test]
+    fn sci9_equals_the_standard_format_near_rounding_boundaries() {
+        // d.ddddddddd5 x 10^e and the doubles next to it (exact ties among them, e.g.
+        // 12345678905 x 10^j): here the fast path must fall back.
+        let mut c = Checker::new();
+        let mut r = Lcg(11);
+        for _ in 0..1_000_000 {
+            let digits = ((r.next() + 1.0) * 4.5e9) as u64 + 1_000_000_000;
+            let e = (r.next() * 22.0).round() as i32 - 12;
+            c.sci_around((digits as f64 + 0.5) * 10f64.powi(e));
+        }
+        assert_eq!(c.checked, 6_000_000);
+    }
+
+    #[test]
+    fn sci9_equals_the_standard_format_near_powers_of_ten_and_on_short_decimals() {
+        let mut c = Checker::new();
+        for e in -40..=60 {
+            let p = 10f64.powi(e);
+            c.sci_around(p);
+            // The decade's ends and the halfway points next to them.
+            for s in [0.99999999995, 0.999999999949, 0.999999999951, 1.0000000005] {
+                c.sci_around(p * s);
+            }
+            let (mut lo, mut hi) = (p, p);
+            for _ in 0..3000 {
+                lo = lo.next_down();
+                hi = hi.next_up();
+                c.sci(lo);
+                c.sci(hi);
             }
         }
+        // Integers and short decimals, as in the data (masses, lengths, times, angles).
+        for i in 0..700_000u32 {
+            let i = f64::from(i);
+            c.sci(i);
+            c.sci(i / 1000.0);
+            c.sci(i * 1e-6);
+            c.sci(i * 0.01);
+        }
+        assert!(c.checked > 3_000_000, "{}", c.checked);
+    }
+
+    /// Checks every number a results folder prints of each sample, as it prints it.
+    struct ResultsValues(Checker);
+
+    impl Recorder for ResultsValues {
+        type Error = std::convert::Infallible;
+        fn record(&mut self, s: &Sample) -> Result<(), Self::Error> {
+            let c = &mut self.0;
+            c.fixed(s.t);
+            let vectors = [s.mass_center, s.linear_momentum, s.angular_momentum];
+            let values = s.q.iter().chain(s.y).chain(s.ydot).chain(s.joint_moments);
+            let values = values.chain(s.driver_moments).copied();
+            let values = values.chain(s.q[3..].iter().map(|a| a.to_degrees()));
+            let values = values.chain(vectors.iter().flat_map(|v| v.iter().copied()));
+            let values = values.chain([s.angular_momentum.norm()]);
+            let e = s.energy;
+            let values = values.chain([e.kinetic, e.potential, e.elastic, e.total]);
+            for v in values {
+                c.sci(v);
+                c.sci(v + 0.0);
+            }
+            for k in s.contacts {
+                for &v in k.force.iter().chain(k.point.iter()).chain([&k.depth]) {
+                    c.sci(v);
+                    c.sci(v + 0.0);
+                }
+            }
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn both_equal_the_standard_format_on_the_values_of_the_built_in_scenarios() {
+        let mut rec = ResultsValues(Checker::new());
+        for b in BUILTIN_SCENARIOS {
+            let sc = load_scenario(b.name).unwrap();
+            let y0 = sc
+                .initial
+                .speeds
+                .clone()
+                .unwrap_or_else(|| vec![0.0; sc.initial.q.len()]);
+            let settings = RunSettings {
+                duration: sc.settings.duration.min(0.5),
+                ..sc.settings
+            };
+            let stop = AtomicBool::new(false);
+            let cfg = &sc.initial.configuration;
+            let _ = run(
+                &sc.model,
+                &sc.setup,
+                cfg,
+                &y0,
+                &settings,
+                &mut rec,
+                &stop,
+                &mut |_| {},
+            );
+        }
+        assert!(rec.0.checked > 100_000, "{}", rec.0.checked);
+    }
+
+    #[test]
+    fn fixed9_equals_the_standard_format() {
+        let mut c = Checker::new();
+        for v in SPECIAL {
+            for w in [v, v.next_up(), v.next_down()] {
+                c.fixed(w);
+                c.fixed(-w);
+            }
+        }
+        // The times of the output samples: i * dt for common intervals, and sums of steps.
+        for dt in [1e-3, 2e-3, 5e-3, 1e-2, 1.0 / 60.0, 1.0 / 3.0, 0.1, 2.5e-4] {
+            let mut sum = 0.0;
+            for i in 0..200_000u32 {
+                c.fixed(f64::from(i) * dt);
+                c.fixed(sum);
+                sum += dt;
+            }
+        }
+        let mut r = Lcg(7);
+        // Random bit patterns (few: most print hundreds of digits, slowly).
+        for _ in 0..50_000 {
+            r.next();
+            c.fixed(f64::from_bits(r.0));
+        }
+        for _ in 0..1_000_000 {
+            let e = (r.next() * 12.0).round() as i32 - 4;
+            c.fixed(r.next() * 10f64.powi(e));
+            // Halfway between two 9-decimal values, and next to it.
+            let d = (r.next().abs() * 1e13) as u64;
+            let h = (d as f64 + 0.5) * 1e-9;
+            c.fixed(h);
+            c.fixed(h.next_up());
+            c.fixed(h.next_down());
+        }
+        assert!(c.checked > 7_000_000, "{}", c.checked);
     }
 }
