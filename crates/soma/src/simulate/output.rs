@@ -832,11 +832,9 @@ impl OutputFolder {
         }
         let start = line.len();
         line.extend_from_slice(angles);
-        // Numbers have no ',': only the separators change.
+        // Numbers have no ',': only the separators change (branch-free: vectorised).
         for c in &mut line[start..] {
-            if *c == b',' {
-                *c = b'\t';
-            }
+            *c = if *c == b',' { b'\t' } else { *c };
         }
         line.push(b'\n');
         self.mot_body.write(line)?;
