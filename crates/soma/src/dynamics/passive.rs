@@ -426,6 +426,16 @@ mod tests {
     use super::*;
     use crate::anthropometry::load_builtin;
 
+    /// The six Tait-Bryan sequences.
+    const TAIT_BRYAN: [Sequence; 6] = [
+        Sequence::XYZ,
+        Sequence::YXZ,
+        Sequence::ZXY,
+        Sequence::ZYX,
+        Sequence::XZY,
+        Sequence::YZX,
+    ];
+
     #[test]
     fn spring_is_conservative() {
         // dV/dt along a motion equals minus the power of the spring moments: V(t+h) - V(t-h)
@@ -628,14 +638,7 @@ mod tests {
                     let small = Vector3::new(r.next(), r.next(), r.next()) * 1e-4;
                     cfg.S_JK[i] = neutral * Rotation3::new(small).into_inner();
                 } else {
-                    let sequence = [
-                        Sequence::XYZ,
-                        Sequence::YXZ,
-                        Sequence::ZXY,
-                        Sequence::ZYX,
-                        Sequence::XZY,
-                        Sequence::YZX,
-                    ][i % 6];
+                    let sequence = TAIT_BRYAN[i % 6];
                     let t = crate::rotation::body_fixed_angles_unchecked(sequence, &cfg.S_JK[i]).0;
                     // One or two of the three angles past a bound (with all three, Σ w_a
                     // (W⁻¹)_a = I would hide errors in the single terms).
@@ -716,14 +719,6 @@ mod tests {
         // the angles' domains); and the quick test does answer "within" and "not within".
         use std::f64::consts::PI;
         let m = load_builtin("huston-male-50").unwrap().unwrap();
-        let sequences = [
-            Sequence::XYZ,
-            Sequence::YXZ,
-            Sequence::ZXY,
-            Sequence::ZYX,
-            Sequence::XZY,
-            Sequence::YZX,
-        ];
         let mut r = crate::test_util::Lcg(7);
         let (mut within, mut not_within) = (0, 0);
         for trial in 0..400 {
@@ -734,7 +729,11 @@ mod tests {
                     for a in 0..3 {
                         let c = [0.2, 0.5, 1.2][trial % 3] * PI * r.next();
                         let w = (1.0 + r.next()) * [0.8, 1.5, 3.5][(k + a + trial) % 3];
-                        lower[a] = if r.next() > 0.8 { f64::NEG_INFINITY } else { c - w };
+                        lower[a] = if r.next() > 0.8 {
+                            f64::NEG_INFINITY
+                        } else {
+                            c - w
+                        };
                         upper[a] = if r.next() > 0.8 { f64::INFINITY } else { c + w };
                     }
                     Some(JointProperties {
@@ -744,7 +743,7 @@ mod tests {
                             upper,
                             stiffness: 300.0,
                             damping: 10.0,
-                            sequence: sequences[(k + trial) % 6],
+                            sequence: TAIT_BRYAN[(k + trial) % 6],
                         }),
                         ..Default::default()
                     })
@@ -761,7 +760,16 @@ mod tests {
                 let mut tau = vec![0.0; 54];
                 let mut c = vec![Matrix3::zeros(); 17];
                 let mut k = vec![Matrix3::zeros(); 17];
-                passive(&m, &cfg, &y, &props, arcs, &mut tau, Some(&mut c), Some(&mut k));
+                passive(
+                    &m,
+                    &cfg,
+                    &y,
+                    &props,
+                    arcs,
+                    &mut tau,
+                    Some(&mut c),
+                    Some(&mut k),
+                );
                 (tau, c, k)
             };
             assert_eq!(run(None), run(Some(&arcs)), "trial {trial}");
