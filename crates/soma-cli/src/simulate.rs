@@ -55,6 +55,10 @@ pub fn simulate(
             "dopri5 (Dormand-Prince 5(4), adaptive), rtol {:e}, atol {:e}, max step {} s",
             t.rtol, t.atol, t.max_step
         ),
+        Method::Dop853(t) => format!(
+            "dop853 (Dormand-Prince 8(5,3), adaptive), rtol {:e}, atol {:e}, max step {} s",
+            t.rtol, t.atol, t.max_step
+        ),
     };
     let info = RunInfo {
         scenario: sc.name.clone(),

@@ -1,6 +1,7 @@
 //! Simulations of gross human motion: scenarios, integrators, drivers, contact, results.
 
 pub mod contact;
+pub mod dop853;
 pub mod functions;
 pub mod integrate;
 pub mod output;

@@ -1,7 +1,8 @@
 //! The run loop: integrate from the initial state to the end time, and hand a sample to the
 //! recorder at every output time.
 
-use super::integrate::{dense, dopri5_attempt, fsal, rk4_step, Stages, Tolerances};
+use super::dop853;
+use super::integrate::{dense, dopri5_attempt, fsal, rk4_step, Attempt, Stages, Tolerances};
 use super::record::{Recorder, Sample};
 use super::semi_implicit::semi_implicit_euler_step;
 use super::system::{state_len, Setup, SimError, System};
@@ -20,6 +21,9 @@ pub enum Method {
     },
     /// Adaptive Dormand-Prince 5(4), dense output at the output times.
     Dopri5(Tolerances),
+    /// Adaptive Dormand-Prince 8(5,3) ([`super::dop853`]), dense output (order 7) at the output
+    /// times.
+    Dop853(Tolerances),
     /// Semi-implicit Euler with linearly implicit damping ([`super::semi_implicit`]), a fixed
     /// step, s.
     SemiImplicitEuler {
@@ -64,6 +68,76 @@ pub enum Outcome {
         /// Why.
         error: SimError,
     },
+}
+
+/// The scratch space of an adaptive embedded pair; both share the run loop's step control,
+/// output and driver handling.
+enum Adaptive {
+    Dopri5(Box<Stages>),
+    Dop853(Box<dop853::Stages>),
+}
+
+/// The right-hand side F(t, x) into ẋ.
+trait Rhs: FnMut(f64, &[f64], &mut [f64]) -> Result<(), SimError> {}
+impl<F: FnMut(f64, &[f64], &mut [f64]) -> Result<(), SimError>> Rhs for F {}
+
+impl Adaptive {
+    fn k0_mut(&mut self) -> &mut Vec<f64> {
+        match self {
+            Adaptive::Dopri5(s) => s.k0_mut(),
+            Adaptive::Dop853(s) => s.k0_mut(),
+        }
+    }
+
+    fn x_new(&self) -> &[f64] {
+        match self {
+            Adaptive::Dopri5(s) => &s.x_new,
+            Adaptive::Dop853(s) => &s.x_new,
+        }
+    }
+
+    fn attempt(
+        &mut self,
+        f: &mut impl Rhs,
+        t: f64,
+        x: &[f64],
+        h: f64,
+        tol: &Tolerances,
+    ) -> Result<Attempt, SimError> {
+        match self {
+            Adaptive::Dopri5(s) => dopri5_attempt(f, t, x, h, tol, s),
+            Adaptive::Dop853(s) => dop853::dop853_attempt(f, t, x, h, tol, s),
+        }
+    }
+
+    /// Before the dense output of an accepted step: DOP853's 3 more stages (Dormand-Prince
+    /// 5(4) prepared it in the step).
+    fn prepare_dense(
+        &mut self,
+        f: &mut impl Rhs,
+        t: f64,
+        x: &[f64],
+        h: f64,
+    ) -> Result<(), SimError> {
+        match self {
+            Adaptive::Dopri5(_) => Ok(()),
+            Adaptive::Dop853(s) => dop853::prepare_dense(f, t, x, h, s),
+        }
+    }
+
+    fn dense(&self, theta: f64, out: &mut [f64]) {
+        match self {
+            Adaptive::Dopri5(s) => dense(s, theta, out),
+            Adaptive::Dop853(s) => dop853::dense(s, theta, out),
+        }
+    }
+
+    fn fsal(&mut self) {
+        match self {
+            Adaptive::Dopri5(s) => fsal(s),
+            Adaptive::Dop853(s) => dop853::fsal(s),
+        }
+    }
 }
 
 fn record<R: Recorder>(
@@ -191,9 +265,13 @@ pub fn run<R: Recorder>(
                 }
             }
         }
-        Method::Dopri5(tol) => {
+        Method::Dopri5(tol) | Method::Dop853(tol) => {
+            let mut pair = match settings.method {
+                Method::Dop853(_) => Adaptive::Dop853(Box::new(dop853::Stages::new(len))),
+                _ => Adaptive::Dopri5(Box::new(stages)),
+            };
             let mut h = (tol.max_step).min(1e-3).min(settings.duration.max(1e-12));
-            if let Err(e) = sys.rhs(0.0, &x, stages_k0(&mut stages)) {
+            if let Err(e) = sys.rhs(0.0, &x, pair.k0_mut()) {
                 return Ok(Outcome::Failed { at: 0.0, error: e });
             }
             evaluations += 1;
@@ -206,7 +284,7 @@ pub fn run<R: Recorder>(
                     evaluations += 1;
                     sys.rhs(tt, xx, d)
                 };
-                let a = match dopri5_attempt(&mut f, t, &x, h, &tol, &mut stages) {
+                let a = match pair.attempt(&mut f, t, &x, h, &tol) {
                     Ok(a) => a,
                     Err(e) => {
                         // A failed stage (e.g. NaN): shrink the step and retry.
@@ -228,11 +306,21 @@ pub fn run<R: Recorder>(
                 if a.error <= 1.0 {
                     let t_new = t + h;
                     // Outputs inside the step, by dense output.
-                    while next_out <= n_out && out_time(next_out) <= t_new + 1e-12 * t_new.max(1.0)
-                    {
+                    let due =
+                        |i: usize| i <= n_out && out_time(i) <= t_new + 1e-12 * t_new.max(1.0);
+                    if due(next_out) {
+                        let mut f = |tt: f64, xx: &[f64], d: &mut [f64]| {
+                            evaluations += 1;
+                            sys.rhs(tt, xx, d)
+                        };
+                        if let Err(e) = pair.prepare_dense(&mut f, t, &x, h) {
+                            return Ok(Outcome::Failed { at: last, error: e });
+                        }
+                    }
+                    while due(next_out) {
                         let to = out_time(next_out);
                         let theta = ((to - t) / h).clamp(0.0, 1.0);
-                        dense(&stages, theta, &mut out);
+                        pair.dense(theta, &mut out);
                         sys.normalize(&mut out);
                         sys.apply_drivers_to_state(to, &mut out);
                         if let Err(e) =
@@ -245,7 +333,7 @@ pub fn run<R: Recorder>(
                         next_out += 1;
                     }
                     t = t_new;
-                    x.copy_from_slice(&stages.x_new);
+                    x.copy_from_slice(pair.x_new());
                     steps += 1;
                     // First same as last: the last stage is ẋ at the new state, unless the
                     // quaternions have drifted from unit length (the dynamics normalize them
@@ -254,11 +342,11 @@ pub fn run<R: Recorder>(
                     // the tolerances) and set exactly at each output.
                     if sys.normalize_if_drifted(&mut x, 1e-9) {
                         evaluations += 1;
-                        if let Err(e) = sys.rhs(t, &x, stages_k0(&mut stages)) {
+                        if let Err(e) = sys.rhs(t, &x, pair.k0_mut()) {
                             return Ok(Outcome::Failed { at: last, error: e });
                         }
                     } else {
-                        fsal(&mut stages);
+                        pair.fsal();
                     }
                 } else if a.next_h < tol.min_step {
                     return Ok(Outcome::Failed {
@@ -275,8 +363,4 @@ pub fn run<R: Recorder>(
         }
     }
     Ok(Outcome::Completed { evaluations, steps })
-}
-
-fn stages_k0(s: &mut Stages) -> &mut Vec<f64> {
-    s.k0_mut()
 }

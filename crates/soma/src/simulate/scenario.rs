@@ -382,15 +382,19 @@ pub fn parse_scenario(
     };
     // Integrator.
     let ri = &raw.integrator;
-    let method = match ri.method.as_deref().unwrap_or("dopri5") {
-        "dopri5" | "dp5" | "adaptive" => Method::Dopri5(Tolerances {
+    let tolerances = || -> Result<Tolerances, ScenarioError> {
+        Ok(Tolerances {
             rtol: positive(ri.rtol, 1e-6, "rtol").map_err(|m| fail("integrator.rtol", m))?,
             atol: positive(ri.atol, 1e-8, "atol").map_err(|m| fail("integrator.atol", m))?,
             max_step: positive(ri.max_step, 0.01, "max_step")
                 .map_err(|m| fail("integrator.max_step", m))?,
             min_step: positive(ri.min_step, 1e-10, "min_step")
                 .map_err(|m| fail("integrator.min_step", m))?,
-        }),
+        })
+    };
+    let method = match ri.method.as_deref().unwrap_or("dopri5") {
+        "dopri5" | "dp5" | "adaptive" => Method::Dopri5(tolerances()?),
+        "dop853" => Method::Dop853(tolerances()?),
         "rk4" => Method::Rk4 {
             step: positive(ri.step, 1e-3, "step").map_err(|m| fail("integrator.step", m))?,
         },
@@ -401,7 +405,7 @@ pub fn parse_scenario(
             return Err(fail(
                 "integrator.method",
                 format!(
-                    "unknown integrator '{other}' (expected dopri5, rk4 or semi-implicit-euler)"
+                    "unknown integrator '{other}' (expected dopri5, dop853, rk4 or semi-implicit-euler)"
                 ),
             ))
         }

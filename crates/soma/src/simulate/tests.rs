@@ -137,6 +137,36 @@ fn self_rotation_keeps_zero_angular_momentum_and_turns() {
     let (mem, out) = simulate(&m, &s, &cfg0, &vec![0.0; 54], 4.0, 50.0, tight());
     ZERO_MOMENTUM.with(|z| z.set(false));
     assert!(matches!(out, Outcome::Completed { .. }), "{out:?}");
+    check_self_rotation(&m, &mem);
+}
+
+#[test]
+fn builtin_self_rotation_keeps_zero_angular_momentum_with_its_integrator() {
+    // The built-in scenario as it is written (its integrator and tolerances), under the same
+    // check as above.
+    let sc = load_scenario("self-rotation").unwrap();
+    let mut mem = Memory::default();
+    let stop = AtomicBool::new(false);
+    let y0 = sc.initial.speeds.clone().unwrap_or(vec![0.0; 54]);
+    let out = run(
+        &sc.model,
+        &sc.setup,
+        &sc.initial.configuration,
+        &y0,
+        &sc.settings,
+        &mut mem,
+        &stop,
+        &mut |_| {},
+    )
+    .unwrap();
+    assert!(matches!(out, Outcome::Completed { .. }), "{out:?}");
+    assert!(sc.settings.zero_initial_momentum && sc.setup.gravity == Vector3::zeros());
+    check_self_rotation(&sc.model, &mem);
+}
+
+/// Whole-body angular momentum about the mass centre stays within 1e-9 of its scale, and the
+/// body turned.
+fn check_self_rotation(m: &Model, mem: &Memory) {
     // Reference value: the largest sum over segments of the magnitudes of their contributions
     // to H (each segment's own spin plus its mass centre's moment of momentum about G).
     let h_max = mem
@@ -145,11 +175,11 @@ fn self_rotation_keeps_zero_angular_momentum_and_turns() {
         .map(|h| h.norm())
         .fold(0.0, f64::max);
     let mut reference: f64 = 0.0;
-    let mut data = crate::kinematics::Data::new(&m);
+    let mut data = crate::kinematics::Data::new(m);
     for i in 0..mem.t.len() {
-        let c = Configuration::from_coordinates(&m, &mem.q[i]).unwrap();
-        crate::kinematics::update_positions(&m, &c, &mut data);
-        crate::kinematics::update_velocities(&m, &mem.y[i], &mut data);
+        let c = Configuration::from_coordinates(m, &mem.q[i]).unwrap();
+        crate::kinematics::update_positions(m, &c, &mut data);
+        crate::kinematics::update_velocities(m, &mem.y[i], &mut data);
         let g = mem.mass_center[i];
         let mut sum = 0.0;
         for (k, b) in m.bodies().iter().enumerate() {
@@ -164,6 +194,7 @@ fn self_rotation_keeps_zero_angular_momentum_and_turns() {
         reference > 0.5,
         "the arms moved (reference {reference} kg m^2/s)"
     );
+    eprintln!("self-rotation: max |H| {h_max:e}, reference {reference} kg m^2/s");
     assert!(
         h_max <= 1e-9 * reference,
         "|H| reached {h_max:e} vs reference {reference}"
