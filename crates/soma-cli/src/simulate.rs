@@ -46,10 +46,18 @@ pub fn simulate(
         }
         sc.settings.duration = d;
     }
+    // The step taken: the requested one, or less so that each output time ends a step.
+    let fixed = |step: f64| match sc.settings.fixed_step() {
+        Some((h, _)) if h != step => {
+            format!("fixed step {h} s ({step} s requested, fitted to the output interval)")
+        }
+        _ => format!("fixed step {step} s"),
+    };
     let integrator = match sc.settings.method {
-        Method::Rk4 { step } => format!("rk4, fixed step {step} s"),
+        Method::Rk4 { step } => format!("rk4, {}", fixed(step)),
         Method::SemiImplicitEuler { step } => format!(
-            "semi-implicit-euler (semi-implicit Euler, implicit damping), fixed step {step} s"
+            "semi-implicit-euler (semi-implicit Euler, implicit damping, stiffness), {}",
+            fixed(step)
         ),
         Method::Dopri5(t) => format!(
             "dopri5 (Dormand-Prince 5(4), adaptive), rtol {:e}, atol {:e}, max step {} s",

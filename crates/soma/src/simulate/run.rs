@@ -46,6 +46,24 @@ pub struct RunSettings {
     pub method: Method,
 }
 
+impl RunSettings {
+    /// The fixed step of `rk4` and `semi-implicit-euler` and the steps per output interval:
+    /// the requested step is the largest; it is reduced to (1 / output_rate) / m with m the
+    /// least whole number of steps that fit in it, so that every output time ends a step (the
+    /// run's last step ends at `duration`). None for the adaptive methods.
+    pub fn fixed_step(&self) -> Option<(f64, usize)> {
+        match self.method {
+            Method::Rk4 { step } | Method::SemiImplicitEuler { step } => {
+                let dt_out = 1.0 / self.output_rate;
+                // The tolerance keeps a step that divides the interval up to rounding whole.
+                let m = ((dt_out / step) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
+                Some((dt_out / m as f64, m))
+            }
+            Method::Dopri5(_) | Method::Dop853(_) => None,
+        }
+    }
+}
+
 /// How a run ended.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Outcome {
@@ -232,10 +250,16 @@ pub fn run<R: Recorder>(
     match settings.method {
         Method::Rk4 { step } | Method::SemiImplicitEuler { step } => {
             let implicit = matches!(settings.method, Method::SemiImplicitEuler { .. });
-            let total = (settings.duration / step).round().max(1.0) as usize;
-            let h = settings.duration / total as f64;
-            let per_out = ((dt_out / h).round() as usize).max(1);
+            let (h0, per_out) = settings.fixed_step().unwrap_or((step, 1));
+            let total = ((settings.duration / h0) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
             for i in 0..total {
+                // The last step ends at the duration.
+                let last_step = i + 1 == total;
+                let h = if last_step {
+                    settings.duration - i as f64 * h0
+                } else {
+                    h0
+                };
                 if stop.load(Ordering::Relaxed) {
                     return Ok(Outcome::Interrupted { at: last });
                 }
@@ -253,10 +277,14 @@ pub fn run<R: Recorder>(
                     return Ok(Outcome::Failed { at: last, error: e });
                 }
                 steps += 1;
-                t = (i + 1) as f64 * h;
+                t = if last_step {
+                    settings.duration
+                } else {
+                    (i + 1) as f64 * h0
+                };
                 sys.normalize(&mut x);
                 sys.apply_drivers_to_state(t, &mut x);
-                if (i + 1) % per_out == 0 || i + 1 == total {
+                if (i + 1) % per_out == 0 || last_step {
                     if let Err(e) = record(&mut sys, t, &x, &mut dx, &mut q, &mut singular, rec)? {
                         return Ok(Outcome::Failed { at: last, error: e });
                     }
