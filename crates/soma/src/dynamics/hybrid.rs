@@ -202,7 +202,7 @@ fn hybrid_core(
     for l in 0..6 {
         tau_root[l] = tau_at(forces.tau, l);
     }
-    let rhs = tau_root - s.transpose() * ws.pA[0] - u_root.transpose() * a0;
+    let rhs = tau_root - s.transpose() * (ws.pA[0] + ws.IA[0] * a0);
     let mut yd = Vector6::zeros();
     if t_fixed && model.root() != RootJoint::Pinned {
         yd.fixed_rows_mut::<3>(0).copy_from(&Vector3::new(
@@ -524,10 +524,29 @@ mod tests {
 
     #[test]
     fn implicit_damping_solves_the_end_of_step_equations() {
-        // The implicit step's a is the fixed point of the explicit dynamics with the damping
-        // forces taken at y + h a: τ - h C a on the joints, f - h B a_true on the bodies.
+        implicit_fixed_point(19, false);
+    }
+
+    #[test]
+    fn implicit_damping_with_unsymmetric_matrices() {
+        // Joint limits with damping give C = c w_a (W⁻¹)_a, not symmetric; friction models
+        // can make a contact's C unsymmetric too.
+        implicit_fixed_point(23, true);
+    }
+
+    /// The implicit step's a is the fixed point of the explicit dynamics with the damping
+    /// forces taken at y + h a: τ - h C a on the joints, f - h B a_true on the bodies. With
+    /// `unsymmetric`, the damping matrices have an unsymmetric part.
+    fn implicit_fixed_point(seed: u64, unsymmetric: bool) {
         let m = load_builtin("huston-male-50").unwrap().unwrap();
-        let mut r = Lcg(19);
+        let mut r = Lcg(seed);
+        let skew = |r: &mut Lcg, scale: f64| {
+            if unsymmetric {
+                Matrix3::from_fn(|_, _| r.next()) * scale
+            } else {
+                Matrix3::zeros()
+            }
+        };
         let mut ws = Workspace::new(&m);
         let mut ws2 = Workspace::new(&m);
         let h = 2e-3;
@@ -536,7 +555,7 @@ mod tests {
             let joint: Vec<Matrix3<f64>> = (0..17)
                 .map(|_| {
                     let a = Matrix3::from_fn(|_, _| r.next());
-                    a * a.transpose() * 3.0 + Matrix3::identity()
+                    a * a.transpose() * 3.0 + Matrix3::identity() + skew(&mut r, 0.8)
                 })
                 .collect();
             let f = Forces {
@@ -549,7 +568,8 @@ mod tests {
             let mut body = vec![Matrix6::zeros(); 17];
             for k in [13, 16, 5] {
                 let p = ws.kin.p_OOk_0[k] + Vector3::new(r.next(), r.next(), r.next()) * 0.1;
-                let c = Matrix3::from_diagonal(&Vector3::new(3000.0, 3000.0, 500.0));
+                let c = Matrix3::from_diagonal(&Vector3::new(3000.0, 3000.0, 500.0))
+                    + skew(&mut r, 400.0);
                 body[k] = point_damping(&p, &c);
             }
             let imp = ImplicitDamping {

@@ -50,6 +50,7 @@ pub struct Workspace {
     /// Articulated-body quantities.
     pub(crate) IA: Vec<Matrix6<f64>>,
     pub(crate) pA: Vec<Vector6<f64>>,
+    /// Ũ = Iᴬᵀ S of each free joint (U = Iᴬ S when Iᴬ is symmetric).
     pub(crate) U: Vec<Matrix6x3>,
     pub(crate) Dinv: Vec<Matrix3<f64>>,
     pub(crate) u: Vec<Vector3<f64>>,
@@ -235,8 +236,10 @@ pub(crate) fn tau_at(tau: &[f64], l: usize) -> f64 {
 
 /// One inward step of the articulated body algorithm at the spherical joint of body index `i`
 /// onto its lower body `j` (Featherstone 2008, Eq. 7.38-7.41): U = Iᴬ S, D = Sᵀ U (+ `damping`,
-/// the h C of an implicit step), u = τ - Sᵀ pᴬ, then Iᵃ = Iᴬ - U D⁻¹ Uᵀ and
-/// pᵃ = pᴬ + Iᵃ c + U D⁻¹ u added to the lower body's. Keeps U, D⁻¹ and u for the outward pass.
+/// the h C of an implicit step), u = τ - Sᵀ pᴬ, then Iᵃ = Iᴬ - U D⁻¹ Ũᵀ and
+/// pᵃ = pᴬ + Iᵃ c + U D⁻¹ u added to the lower body's, with Ũᵀ = Sᵀ Iᴬ (= Uᵀ when Iᴬ is
+/// symmetric; implicit damping matrices that are not symmetric make D and then Iᴬ
+/// unsymmetric). Keeps Ũ, D⁻¹ and u for the outward pass, ÿ = D⁻¹ (u - Ũᵀ a).
 pub(crate) fn articulate_joint(
     ws: &mut Workspace,
     i: usize,
@@ -255,10 +258,11 @@ pub(crate) fn articulate_joint(
         .filter(|m| m.iter().all(|x| x.is_finite()))
         .ok_or(DynamicsError::Singular { body: i + 1 })?;
     let u = tau - s.transpose() * ws.pA[i];
+    let ut = ws.IA[i].transpose() * s;
     let ud = u_mat * dinv;
-    let ia: Matrix6<f64> = ws.IA[i] - ud * u_mat.transpose();
+    let ia: Matrix6<f64> = ws.IA[i] - ud * ut.transpose();
     let pa: Vector6<f64> = ws.pA[i] + ia * ws.c[i] + ud * u;
-    ws.U[i] = u_mat;
+    ws.U[i] = ut;
     ws.Dinv[i] = dinv;
     ws.u[i] = u;
     ws.IA[j] += ia;
