@@ -44,15 +44,62 @@ pub fn cross_force(v: &Vector6<f64>, f: &Vector6<f64>) -> Vector6<f64> {
 /// Spatial inertia about O of a body of mass `m` with mass centre at `c` (from O) and central
 /// inertia `I_G`, all in R: `[[I_G - m [c×]², m [c×]], [-m [c×], m 1]]`.
 pub fn inertia(m: f64, c: &Vector3<f64>, i_g: &Matrix3<f64>) -> Matrix6<f64> {
-    let cx = c.cross_matrix();
-    let mut out = Matrix6::zeros();
-    out.fixed_view_mut::<3, 3>(0, 0)
-        .copy_from(&(i_g - cx * cx * m));
-    out.fixed_view_mut::<3, 3>(0, 3).copy_from(&(cx * m));
-    out.fixed_view_mut::<3, 3>(3, 0).copy_from(&(-cx * m));
-    out.fixed_view_mut::<3, 3>(3, 3)
-        .copy_from(&Matrix3::from_diagonal_element(m));
-    out
+    RigidInertia::new(m, c, i_g).matrix()
+}
+
+/// A rigid body's spatial inertia about O, R components, by its ten parameters (Featherstone
+/// 2008, Eq. 2.63 with the mass centre c from O): the mass m, the first moment h = m c and the
+/// rotational inertia about O, Ī = I_G - m [c×]², standing for the 6x6 matrix
+/// `[[Ī, [h×]], [[h×]ᵀ, m 1]]` of [`inertia`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RigidInertia {
+    /// m, kg.
+    pub mass: f64,
+    /// h = m c: the first moment of mass about O, R components, kg m.
+    pub h: Vector3<f64>,
+    /// Ī = I_G + m (|c|² 1 - c cᵀ): the rotational inertia about O, R components, kg m^2
+    /// (symmetric when I_G is).
+    pub i_o: Matrix3<f64>,
+}
+
+impl RigidInertia {
+    /// The inertia of a body of mass `m` (kg) with mass centre at `c` (from O, m) and central
+    /// inertia `i_g` (kg m^2), all in R.
+    pub fn new(m: f64, c: &Vector3<f64>, i_g: &Matrix3<f64>) -> RigidInertia {
+        let cc = c * c.transpose();
+        RigidInertia {
+            mass: m,
+            h: c * m,
+            i_o: i_g + (Matrix3::from_diagonal_element(c.norm_squared()) - cc) * m,
+        }
+    }
+
+    /// The 6x6 matrix, `[[Ī, [h×]], [[h×]ᵀ, m 1]]`.
+    pub fn matrix(&self) -> Matrix6<f64> {
+        let hx = self.h.cross_matrix();
+        let mut out = Matrix6::zeros();
+        out.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.i_o);
+        out.fixed_view_mut::<3, 3>(0, 3).copy_from(&hx);
+        out.fixed_view_mut::<3, 3>(3, 0).copy_from(&(-hx));
+        for k in 3..6 {
+            out[(k, k)] = self.mass;
+        }
+        out
+    }
+}
+
+/// I v for a spatial motion v = [ω; v_O]: `[Ī ω + h × v_O; m v_O - h × ω]` (a momentum for a
+/// velocity, a force for an acceleration).
+impl std::ops::Mul<Vector6<f64>> for RigidInertia {
+    type Output = Vector6<f64>;
+    #[inline]
+    fn mul(self, v: Vector6<f64>) -> Vector6<f64> {
+        let (w, vo) = (ang(&v), lin(&v));
+        join(
+            &(self.i_o * w + self.h.cross(&vo)),
+            &(vo * self.mass - self.h.cross(&w)),
+        )
+    }
 }
 
 /// A force `F` acting at the point `p` (from O) with a couple `n`: `[n + p × F; F]`.
@@ -79,6 +126,19 @@ mod tests {
         assert!((ang(&h) - (ig * w + c.cross(&(v_g * m)))).norm() < 1e-14);
         let t = 0.5 * v.dot(&h);
         assert!((t - 0.5 * (m * v_g.norm_squared() + w.dot(&(ig * w)))).abs() < 1e-14);
+    }
+
+    #[test]
+    fn rigid_inertia_is_the_matrix() {
+        let c = Vector3::new(0.1, -0.2, 0.3);
+        let ig = Matrix3::new(0.3, 0.01, 0.0, 0.01, 0.2, -0.02, 0.0, -0.02, 0.25);
+        let r = RigidInertia::new(2.0, &c, &ig);
+        let v = Vector6::new(0.4, -1.0, 2.0, 1.0, 0.5, -0.3);
+        let m = r.matrix();
+        assert_eq!(m, m.transpose());
+        assert!((r * v - m * v).norm() < 1e-14);
+        let cx = c.cross_matrix();
+        assert!((m.fixed_view::<3, 3>(0, 0) - (ig - cx * cx * 2.0)).norm() < 1e-15);
     }
 
     #[test]

@@ -19,12 +19,13 @@
 
 use super::workspace::Matrix6x3;
 use super::workspace::{
-    articulate_joint, gravity_acceleration, prepare, prepare_spatial, tau_at, validate, Workspace,
+    articulate_joint, gravity_acceleration, init_articulated, is_symmetric, joint_acceleration,
+    mirror_lower, moment_about, prepare, prepare_spatial, root_motion, root_system, rotation_about,
+    tau_at, validate, Workspace,
 };
 use super::{DynamicsError, Forces};
 use crate::kinematics::Configuration;
 use crate::model::{Model, RootJoint};
-use crate::spatial::cross_force;
 use nalgebra::{Const, DimMin, Matrix3, Matrix6, SMatrix, SVector, Vector3, Vector6};
 
 /// Linearly implicit damping terms for a velocity step of length `h`.
@@ -145,16 +146,7 @@ fn hybrid_core(
 ) -> Result<(), DynamicsError> {
     let n = model.len();
     let a_in = gravity_acceleration(&forces.gravity);
-    let a_g = -a_in;
-    for i in 0..n {
-        let hv = ws.I[i] * ws.v[i];
-        ws.pA[i] = cross_force(&ws.v[i], &hv) - ws.f_ext[i];
-        ws.IA[i] = ws.I[i];
-        if let Some(b) = bb.get(i) {
-            ws.IA[i] += b * h;
-            ws.pA[i] += b * a_g * h;
-        }
-    }
+    init_articulated(ws, bb, h, &(-a_in));
     let yd_p = |i: usize| {
         Vector3::new(
             ydot_prescribed[3 * i + 3],
@@ -169,10 +161,10 @@ fn hybrid_core(
             continue;
         }
         let j = b.lower - 1;
-        let s = ws.S[i];
         if prescribed[i + 1] {
             let ia = ws.IA[i];
-            let pa: Vector6<f64> = ws.pA[i] + ia * (ws.c[i] + s * yd_p(i));
+            let s_yd = rotation_about(&ws.kin.p_OOk_0[i], &(ws.kin.S_0K[j] * yd_p(i)));
+            let pa: Vector6<f64> = ws.pA[i] + ia * (ws.c[i] + s_yd);
             ws.IA[j] += ia;
             ws.pA[j] += pa;
             continue;
@@ -185,11 +177,9 @@ fn hybrid_core(
         articulate_joint(ws, i, j, tau, cj.get(i).map(|c| c * h))?;
     }
     // The root: D ẏ_root = rhs with D = Sᵀ Iᴬ S (+ h C_1 on the rotation) and
-    // rhs = τ_root - Sᵀ pᴬ - Uᵀ a_in, split into translation (T) and rotation (R) blocks.
-    let s = ws.S_root;
+    // rhs = τ_root - Sᵀ (pᴬ + Iᴬ a0), split into translation (T) and rotation (R) blocks.
     let a0 = a_in + ws.c[0];
-    let u_root = ws.IA[0] * s;
-    let mut d = s.transpose() * u_root;
+    let (mut d, mut rhs) = root_system(ws, &a0);
     let t_fixed = prescribed[0] || model.root() == RootJoint::Pinned;
     let r_fixed = prescribed[1];
     if !r_fixed {
@@ -202,7 +192,7 @@ fn hybrid_core(
     for l in 0..6 {
         tau_root[l] = tau_at(forces.tau, l);
     }
-    let rhs = tau_root - s.transpose() * (ws.pA[0] + ws.IA[0] * a0);
+    rhs += tau_root;
     let mut yd = Vector6::zeros();
     if t_fixed && model.root() != RootJoint::Pinned {
         yd.fixed_rows_mut::<3>(0).copy_from(&Vector3::new(
@@ -214,29 +204,29 @@ fn hybrid_core(
     if r_fixed {
         yd.fixed_rows_mut::<3>(3).copy_from(&yd_p(0));
     }
-    let singular = DynamicsError::Singular { body: 1 };
+    let singular = || DynamicsError::Singular { body: 1 };
     match (t_fixed, r_fixed) {
         (false, false) => {
-            yd = solve_checked(&d, &rhs).ok_or(singular.clone())?;
+            yd = solve_checked(&d, &rhs).ok_or_else(singular)?;
         }
         (true, false) => {
             let dtr: Matrix3<f64> = d.fixed_view::<3, 3>(3, 0).into_owned();
             let drr: Matrix3<f64> = d.fixed_view::<3, 3>(3, 3).into_owned();
             let r: Vector3<f64> = rhs.fixed_rows::<3>(3) - dtr * yd.fixed_rows::<3>(0);
-            let x = solve_checked(&drr, &r).ok_or(singular.clone())?;
+            let x = solve_checked(&drr, &r).ok_or_else(singular)?;
             yd.fixed_rows_mut::<3>(3).copy_from(&x);
         }
         (false, true) => {
             let dtt: Matrix3<f64> = d.fixed_view::<3, 3>(0, 0).into_owned();
             let dtr: Matrix3<f64> = d.fixed_view::<3, 3>(0, 3).into_owned();
             let r: Vector3<f64> = rhs.fixed_rows::<3>(0) - dtr * yd.fixed_rows::<3>(3);
-            let x = solve_checked(&dtt, &r).ok_or(singular.clone())?;
+            let x = solve_checked(&dtt, &r).ok_or_else(singular)?;
             yd.fixed_rows_mut::<3>(0).copy_from(&x);
         }
         (true, true) => {}
     }
     if yd.iter().any(|x| !x.is_finite()) {
-        return Err(singular);
+        return Err(singular());
     }
     // The generalized forces of the prescribed root blocks: τ = D ẏ - rhs + τ_applied.
     let total = d * yd - rhs + tau_root;
@@ -245,24 +235,24 @@ fn hybrid_core(
         ws.tau[l] = if fixed { total[l] } else { tau_root[l] };
         ws.ydot[l] = yd[l];
     }
-    ws.a[0] = a0 + s * yd;
+    ws.a[0] = a0 + root_motion(&ws.kin.p_OOk_0[0], &yd);
     // Outward: accelerations, and the forces of the prescribed joints.
     for i in 1..n {
         let j = model.bodies()[i].lower - 1;
-        let a_i = ws.a[j] + ws.c[i];
         let o = 3 * i + 3;
         if prescribed[i + 1] {
             let ydd = yd_p(i);
-            ws.a[i] = a_i + ws.S[i] * ydd;
+            let p = ws.kin.p_OOk_0[i];
+            let s_0j = ws.kin.S_0K[j];
+            ws.a[i] = ws.a[j] + ws.c[i] + rotation_about(&p, &(s_0j * ydd));
             let f: Vector6<f64> = ws.IA[i] * ws.a[i] + ws.pA[i];
-            let t = ws.S[i].transpose() * f;
+            let t = s_0j.transpose() * moment_about(&p, &f);
             for m in 0..3 {
                 ws.ydot[o + m] = ydd[m];
                 ws.tau[o + m] = t[m];
             }
         } else {
-            let ydd = ws.Dinv[i] * (ws.u[i] - ws.U[i].transpose() * a_i);
-            ws.a[i] = a_i + ws.S[i] * ydd;
+            let ydd = joint_acceleration(ws, i, j);
             for m in 0..3 {
                 ws.ydot[o + m] = ydd[m];
                 ws.tau[o + m] = tau_at(forces.tau, o + m);
@@ -292,14 +282,19 @@ where
 }
 
 /// The spatial damping B = Gᵀ C G (in R about O) of a force F(v_P) at a point P (p_OP in R, m)
-/// with C = -∂F/∂v_P (3x3, N s/m), where v_P = G (ω, v_O) = v_O + ω × p_OP.
+/// with C = -∂F/∂v_P (3x3, N s/m), where v_P = G (ω, v_O) = v_O + ω × p_OP. Exactly
+/// symmetric when C is.
 pub fn point_damping(p_OP: &Vector3<f64>, c: &Matrix3<f64>) -> Matrix6<f64> {
     let mut g = Matrix6x3::zeros().transpose();
     let px = p_OP.cross_matrix();
     g.fixed_view_mut::<3, 3>(0, 0).copy_from(&(-px));
     g.fixed_view_mut::<3, 3>(0, 3)
         .copy_from(&Matrix3::identity());
-    g.transpose() * c * g
+    let mut b = g.transpose() * c * g;
+    if is_symmetric(c) {
+        mirror_lower(&mut b);
+    }
+    b
 }
 
 #[cfg(test)]

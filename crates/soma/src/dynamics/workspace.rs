@@ -3,10 +3,10 @@
 use super::{DynamicsError, ExternalLoad, Forces, LoadFrame};
 use crate::kinematics::{check_vector, update_positions, Configuration, Data};
 use crate::model::Model;
-use crate::spatial::{self, join};
+use crate::spatial::{self, ang, join, lin, RigidInertia};
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, SMatrix, Vector3, Vector6};
 
-/// 6 x 3 matrix: a spherical joint's motion subspace.
+/// 6 x 3 matrix: a spatial inertia times a spherical joint's motion subspace.
 pub type Matrix6x3 = SMatrix<f64, 6, 3>;
 
 /// The mass matrix as [`super::mass_matrix_crba`] leaves it, read-only outside this module
@@ -34,12 +34,7 @@ pub struct Workspace {
     /// Kinematics (orientations, positions, velocities, accelerations).
     pub kin: Data,
     /// Spatial inertia of each body about O in R.
-    pub(crate) I: Vec<Matrix6<f64>>,
-    /// Motion subspace of each joint k >= 2 (columns `[a; p_Ok × a]`, a = S_0J e_m); index 0
-    /// unused.
-    pub(crate) S: Vec<Matrix6x3>,
-    /// Motion subspace of the root (translation of O1 in R, then rotation of B1 about O1).
-    pub(crate) S_root: Matrix6<f64>,
+    pub(crate) I: Vec<RigidInertia>,
     /// Spatial velocity, bias acceleration, acceleration and force of each body.
     pub(crate) v: Vec<Vector6<f64>>,
     pub(crate) c: Vec<Vector6<f64>>,
@@ -47,10 +42,11 @@ pub struct Workspace {
     pub(crate) f: Vec<Vector6<f64>>,
     /// External spatial force on each body.
     pub(crate) f_ext: Vec<Vector6<f64>>,
-    /// Articulated-body quantities.
+    /// Articulated-body quantities, in R about O: the articulated inertia Iᴬ and bias force pᴬ
+    /// of each body, and for each free joint (index 0 unused) Ũ = Iᴬᵀ S', D⁻¹ and u with the
+    /// joint's motion subspace S' = [1; [p×]] in R components (see [`articulate_joint`]).
     pub(crate) IA: Vec<Matrix6<f64>>,
     pub(crate) pA: Vec<Vector6<f64>>,
-    /// Ũ = Iᴬᵀ S of each free joint (U = Iᴬ S when Iᴬ is symmetric).
     pub(crate) U: Vec<Matrix6x3>,
     pub(crate) Dinv: Vec<Matrix3<f64>>,
     pub(crate) u: Vec<Vector3<f64>>,
@@ -78,9 +74,7 @@ impl Workspace {
         let dof = 3 * n + 3;
         Workspace {
             kin: Data::new(model),
-            I: vec![Matrix6::zeros(); n],
-            S: vec![Matrix6x3::zeros(); n],
-            S_root: Matrix6::zeros(),
+            I: vec![RigidInertia::new(0.0, &Vector3::zeros(), &Matrix3::zeros()); n],
             v: vec![Vector6::zeros(); n],
             c: vec![Vector6::zeros(); n],
             a: vec![Vector6::zeros(); n],
@@ -171,21 +165,12 @@ pub(crate) fn prepare_spatial(
 ) {
     let kin = &ws.kin;
     for (i, b) in model.bodies().iter().enumerate() {
-        let S = kin.S_0K[i];
-        let i_g = S * b.I_Gk_K.matrix * S.transpose();
-        ws.I[i] = spatial::inertia(b.mass, &kin.p_OGk_0[i], &i_g);
+        let i_g = rotate_symmetric(&kin.S_0K[i], &b.I_Gk_K.matrix);
+        ws.I[i] = RigidInertia::new(b.mass, &kin.p_OGk_0[i], &i_g);
         ws.f_ext[i] = Vector6::zeros();
         let w_hat = Vector3::new(y[3 * i + 3], y[3 * i + 4], y[3 * i + 5]);
+        let p = kin.p_OOk_0[i];
         if b.lower == 0 {
-            let p = kin.p_OOk_0[i];
-            let mut s = Matrix6::zeros();
-            for m in 0..3 {
-                let mut e = Vector3::zeros();
-                e[m] = 1.0;
-                s.set_column(m, &join(&Vector3::zeros(), &e));
-                s.set_column(3 + m, &join(&e, &p.cross(&e)));
-            }
-            ws.S_root = s;
             let v_o1 = Vector3::new(y[0], y[1], y[2]);
             // v(O) = v(O1) + ω × (O - O1) = v(O1) + p_O1 × ω.
             ws.v[i] = join(&w_hat, &(v_o1 + p.cross(&w_hat)));
@@ -193,15 +178,7 @@ pub(crate) fn prepare_spatial(
             ws.c[i] = join(&Vector3::zeros(), &v_o1.cross(&w_hat));
         } else {
             let j = b.lower - 1;
-            let sj = kin.S_0K[j];
-            let p = kin.p_OOk_0[i];
-            let mut s = Matrix6x3::zeros();
-            for m in 0..3 {
-                let a = sj.column(m).into_owned();
-                s.set_column(m, &join(&a, &p.cross(&a)));
-            }
-            ws.S[i] = s;
-            let vj = s * w_hat;
+            let vj = rotation_about(&p, &(kin.S_0K[j] * w_hat));
             // The axes and Ok are fixed in Bj: Ṡ ŷ = v_j ×m (S ŷ).
             ws.c[i] = spatial::cross_motion(&ws.v[j], &vj);
             ws.v[i] = ws.v[j] + vj;
@@ -219,6 +196,52 @@ pub(crate) fn prepare_spatial(
     }
 }
 
+/// S I Sᵀ for a rotation S and a symmetric I: one triangle computed, the other mirrored, so
+/// that the result is exactly symmetric.
+fn rotate_symmetric(s: &Matrix3<f64>, i: &Matrix3<f64>) -> Matrix3<f64> {
+    let si = s * i;
+    let mut out = Matrix3::zeros();
+    for c in 0..3 {
+        for r in c..3 {
+            let x = si.row(r).dot(&s.row(c));
+            out[(r, c)] = x;
+            out[(c, r)] = x;
+        }
+    }
+    out
+}
+
+/// The spatial motion (R, about O) of a rotation with angular velocity `w` (R components)
+/// about the point `p` (from O, R components, m): `[w; p × w]`. For a spherical joint at p,
+/// S ŷ = [w; p × w] with w = S_0J ŷ: the joint's motion subspace in R components is
+/// S' = [1; [p×]].
+#[inline]
+pub(crate) fn rotation_about(p: &Vector3<f64>, w: &Vector3<f64>) -> Vector6<f64> {
+    join(w, &p.cross(w))
+}
+
+/// S'ᵀ f for S' = [1; [p×]]: the moment about the point `p` (from O, R components, m) of the
+/// spatial force f = [n_O; F] (R, about O), n_O - p × F, N m, R components.
+#[inline]
+pub(crate) fn moment_about(p: &Vector3<f64>, f: &Vector6<f64>) -> Vector3<f64> {
+    ang(f) - p.cross(&lin(f))
+}
+
+/// S_root ẏ_root: the spatial motion (R, about O) of the root's speeds or their rates
+/// `yd = [v_O1; ω_1]` (R components), O1 at `p`: `[ω_1; v_O1 + p × ω_1]`.
+#[inline]
+pub(crate) fn root_motion(p: &Vector3<f64>, yd: &Vector6<f64>) -> Vector6<f64> {
+    let w = Vector3::new(yd[3], yd[4], yd[5]);
+    join(&w, &(Vector3::new(yd[0], yd[1], yd[2]) + p.cross(&w)))
+}
+
+/// S_rootᵀ f: the generalized forces of the root's speeds for a spatial force f = [n_O; F]
+/// (R, about O), O1 at `p`: `[F; n_O - p × F]` (N, N m, R components).
+#[inline]
+pub(crate) fn root_force(p: &Vector3<f64>, f: &Vector6<f64>) -> Vector6<f64> {
+    join(&lin(f), &moment_about(p, f))
+}
+
 /// The gravity load as a fictitious acceleration of R: `[0; -g]`.
 pub(crate) fn gravity_acceleration(g: &Vector3<f64>) -> Vector6<f64> {
     join(&Vector3::zeros(), &(-g))
@@ -234,12 +257,125 @@ pub(crate) fn tau_at(tau: &[f64], l: usize) -> f64 {
     }
 }
 
+/// Iᴬ = I (+ h B, the damping of the body's external forces in an implicit step) and
+/// pᴬ = v ×f I v - f_ext (+ h B a_g, with a_g the gravitational acceleration) of each body
+/// (Featherstone 2008, Section 7.3, the first pass of Table 7.1). `body_damping`: B for each body,
+/// or empty.
+pub(crate) fn init_articulated(
+    ws: &mut Workspace,
+    body_damping: &[Matrix6<f64>],
+    h: f64,
+    a_g: &Vector6<f64>,
+) {
+    for i in 0..ws.I.len() {
+        let hv = ws.I[i] * ws.v[i];
+        ws.pA[i] = spatial::cross_force(&ws.v[i], &hv) - ws.f_ext[i];
+        ws.IA[i] = ws.I[i].matrix();
+        if let Some(b) = body_damping.get(i) {
+            ws.IA[i] += b * h;
+            ws.pA[i] += b * a_g * h;
+        }
+    }
+}
+
+/// U = Iᴬ S' for the motion subspace S' = [1; [p×]] (rotations about the point `p`, from O,
+/// R components) and a spatial inertia `ia` (R, about O), by cross products with p instead
+/// of a 6x6 product: row r of Iᴬ [0; [p×]] is (row r of Iᴬ's right half) × p.
+#[inline]
+fn motion_columns(ia: &Matrix6<f64>, p: &Vector3<f64>) -> Matrix6x3 {
+    let mut u = Matrix6x3::zeros();
+    for r in 0..6 {
+        let x = Vector3::new(ia[(r, 3)], ia[(r, 4)], ia[(r, 5)]).cross(p);
+        for m in 0..3 {
+            u[(r, m)] = ia[(r, m)] + x[m];
+        }
+    }
+    u
+}
+
+/// Ũ = Iᴬᵀ S' = (S'ᵀ Iᴬ)ᵀ for S' = [1; [p×]]: row r is column r of Iᴬ's upper half minus p ×
+/// its lower half (the moment about p of column r). Ũ = U when Iᴬ is symmetric.
+#[inline]
+fn force_rows(ia: &Matrix6<f64>, p: &Vector3<f64>) -> Matrix6x3 {
+    let mut ut = Matrix6x3::zeros();
+    for r in 0..6 {
+        let col = ia.column(r);
+        let y =
+            Vector3::new(col[0], col[1], col[2]) - p.cross(&Vector3::new(col[3], col[4], col[5]));
+        for m in 0..3 {
+            ut[(r, m)] = y[m];
+        }
+    }
+    ut
+}
+
+/// D = S'ᵀ U for S' = [1; [p×]] and U = Iᴬ S': the rotational articulated inertia about p
+/// (kg m^2, R components).
+#[inline]
+fn rotational_inertia(u: &Matrix6x3, p: &Vector3<f64>) -> Matrix3<f64> {
+    let mut d = Matrix3::zeros();
+    for n in 0..3 {
+        let c = u.column(n);
+        let col = Vector3::new(c[0], c[1], c[2]) - p.cross(&Vector3::new(c[3], c[4], c[5]));
+        d.set_column(n, &col);
+    }
+    d
+}
+
+/// Whether a square matrix equals its transpose exactly.
+#[inline]
+pub(crate) fn is_symmetric<const N: usize>(m: &SMatrix<f64, N, N>) -> bool {
+    (0..N).all(|c| (c + 1..N).all(|r| m[(r, c)] == m[(c, r)]))
+}
+
+/// The lower triangle copied onto the upper one.
+#[inline]
+pub(crate) fn mirror_lower<const N: usize>(m: &mut SMatrix<f64, N, N>) {
+    for c in 0..N {
+        for r in c + 1..N {
+            m[(c, r)] = m[(r, c)];
+        }
+    }
+}
+
+/// D⁻¹ for a 3x3 D whose leading principal minors are positive (for a symmetric D: positive
+/// definite), by cofactors; None when a minor is not positive or a result not finite.
+pub(crate) fn inverse_positive(d: &Matrix3<f64>) -> Option<Matrix3<f64>> {
+    let m = |r: usize, c: usize| d[(r, c)];
+    let c00 = m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1);
+    let c01 = m(1, 2) * m(2, 0) - m(1, 0) * m(2, 2);
+    let c02 = m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0);
+    let det = m(0, 0) * c00 + m(0, 1) * c01 + m(0, 2) * c02;
+    let minor2 = m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0);
+    if !(m(0, 0) > 0.0 && minor2 > 0.0 && det > 0.0) {
+        return None;
+    }
+    let k = 1.0 / det;
+    let inv = Matrix3::new(
+        c00,
+        m(0, 2) * m(2, 1) - m(0, 1) * m(2, 2),
+        m(0, 1) * m(1, 2) - m(0, 2) * m(1, 1),
+        c01,
+        m(0, 0) * m(2, 2) - m(0, 2) * m(2, 0),
+        m(0, 2) * m(1, 0) - m(0, 0) * m(1, 2),
+        c02,
+        m(0, 1) * m(2, 0) - m(0, 0) * m(2, 1),
+        minor2,
+    ) * k;
+    inv.iter().all(|x| x.is_finite()).then_some(inv)
+}
+
 /// One inward step of the articulated body algorithm at the spherical joint of body index `i`
-/// onto its lower body `j` (Featherstone 2008, Eq. 7.38-7.41): U = Iᴬ S, D = Sᵀ U (+ `damping`,
-/// the h C of an implicit step), u = τ - Sᵀ pᴬ, then Iᵃ = Iᴬ - U D⁻¹ Ũᵀ and
-/// pᵃ = pᴬ + Iᵃ c + U D⁻¹ u added to the lower body's, with Ũᵀ = Sᵀ Iᴬ (= Uᵀ when Iᴬ is
-/// symmetric; implicit damping matrices that are not symmetric make D and then Iᴬ
-/// unsymmetric). Keeps Ũ, D⁻¹ and u for the outward pass, ÿ = D⁻¹ (u - Ũᵀ a).
+/// onto its lower body `j` (Featherstone 2008, Eq. 7.38-7.41), in R components: with
+/// S' = [1; [p×]] (p = O_i from O), U = Iᴬ S', D = S'ᵀ U (+ S_0J `damping` S_0Jᵀ, the h C of an
+/// implicit step, C in Bj's frame), u = S_0J τ - S'ᵀ pᴬ (`tau` in Bj's frame, N m), then
+/// Iᵃ = Iᴬ - U D⁻¹ Ũᵀ and pᵃ = pᴬ + Iᵃ c + U D⁻¹ u added to the lower body's, with
+/// Ũᵀ = S'ᵀ Iᴬ. The joint's own S = S' S_0J, so these are the usual quantities with S_0J
+/// factored out. Keeps Ũ, D⁻¹ and u for the outward pass ([`joint_acceleration`]).
+///
+/// Iᴬ is symmetric (then Ũ = U, and Iᵃ is computed by one triangle and stays exactly
+/// symmetric) unless an implicit damping matrix is not: those make D, and then Iᴬ below,
+/// unsymmetric, and the general products are used.
 pub(crate) fn articulate_joint(
     ws: &mut Workspace,
     i: usize,
@@ -247,20 +383,38 @@ pub(crate) fn articulate_joint(
     tau: Vector3<f64>,
     damping: Option<Matrix3<f64>>,
 ) -> Result<(), DynamicsError> {
-    let s = ws.S[i];
-    let u_mat = ws.IA[i] * s;
-    let mut d = s.transpose() * u_mat;
+    let p = ws.kin.p_OOk_0[i];
+    let s_0j = ws.kin.S_0K[j];
+    let ia = &ws.IA[i];
+    let symmetric = is_symmetric(ia) && damping.as_ref().is_none_or(is_symmetric);
+    let u_mat = motion_columns(ia, &p);
+    let mut d = rotational_inertia(&u_mat, &p);
     if let Some(c) = damping {
-        d += c;
+        d += if symmetric {
+            rotate_symmetric(&s_0j, &c)
+        } else {
+            s_0j * c * s_0j.transpose()
+        };
     }
-    let dinv = d
-        .try_inverse()
-        .filter(|m| m.iter().all(|x| x.is_finite()))
-        .ok_or(DynamicsError::Singular { body: i + 1 })?;
-    let u = tau - s.transpose() * ws.pA[i];
-    let ut = ws.IA[i].transpose() * s;
+    if symmetric {
+        mirror_lower(&mut d);
+    }
+    let dinv = inverse_positive(&d).ok_or(DynamicsError::Singular { body: i + 1 })?;
+    let u = s_0j * tau - moment_about(&p, &ws.pA[i]);
     let ud = u_mat * dinv;
-    let ia: Matrix6<f64> = ws.IA[i] - ud * ut.transpose();
+    let (ia, ut) = if symmetric {
+        let mut out = *ia;
+        for c in 0..6 {
+            for r in c..6 {
+                out[(r, c)] -= ud.row(r).dot(&u_mat.row(c));
+            }
+        }
+        mirror_lower(&mut out);
+        (out, u_mat)
+    } else {
+        let ut = force_rows(ia, &p);
+        (ia - ud * ut.transpose(), ut)
+    };
     let pa: Vector6<f64> = ws.pA[i] + ia * ws.c[i] + ud * u;
     ws.U[i] = ut;
     ws.Dinv[i] = dinv;
@@ -268,4 +422,36 @@ pub(crate) fn articulate_joint(
     ws.IA[j] += ia;
     ws.pA[j] += pa;
     Ok(())
+}
+
+/// The outward step at the free joint of body index `i` on its lower body `j` (Featherstone
+/// 2008, Section 7.3, the third pass of Table 7.1): ÿ' = D⁻¹ (u - Ũᵀ a') with a' = a_j + c_i, a_i = a' + S' ÿ'; returns
+/// ÿ = S_0Jᵀ ÿ' (rad/s^2, Bj's frame).
+pub(crate) fn joint_acceleration(ws: &mut Workspace, i: usize, j: usize) -> Vector3<f64> {
+    let a_in = ws.a[j] + ws.c[i];
+    let yd = ws.Dinv[i] * (ws.u[i] - ws.U[i].transpose() * a_in);
+    ws.a[i] = a_in + rotation_about(&ws.kin.p_OOk_0[i], &yd);
+    ws.kin.S_0K[j].transpose() * yd
+}
+
+/// The root's equations D ẏ_root = rhs (Featherstone 2008, Section 7.3, the root as a
+/// 6-degree-of-freedom joint on the fixed base R): D = S_rootᵀ Iᴬ S_root and rhs = -S_rootᵀ (pᴬ + Iᴬ a0) without
+/// the root's τ, for the base acceleration `a0` (gravity, and c_1), with
+/// S_root = [[0, 1], [1, [p×]]] (translation of O1 in R, then rotation of B1 about O1 at p).
+pub(crate) fn root_system(ws: &Workspace, a0: &Vector6<f64>) -> (Matrix6<f64>, Vector6<f64>) {
+    let ia = &ws.IA[0];
+    let p = ws.kin.p_OOk_0[0];
+    let u_rot = motion_columns(ia, &p);
+    let ut_rot = force_rows(ia, &p);
+    let d_rr = rotational_inertia(&u_rot, &p);
+    let mut d = Matrix6::zeros();
+    d.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&ia.fixed_view::<3, 3>(3, 3));
+    d.fixed_view_mut::<3, 3>(0, 3)
+        .copy_from(&u_rot.fixed_view::<3, 3>(3, 0));
+    d.fixed_view_mut::<3, 3>(3, 0)
+        .copy_from(&ut_rot.fixed_view::<3, 3>(3, 0).transpose());
+    d.fixed_view_mut::<3, 3>(3, 3).copy_from(&d_rr);
+    let rhs = -root_force(&p, &(ws.pA[0] + ia * a0));
+    (d, rhs)
 }
