@@ -196,18 +196,11 @@ pub(crate) fn prepare_spatial(
     }
 }
 
-/// S I Sᵀ for a rotation S and a symmetric I: one triangle computed, the other mirrored, so
+/// S I Sᵀ for a rotation S and a symmetric I, its upper triangle a copy of the lower one so
 /// that the result is exactly symmetric.
 fn rotate_symmetric(s: &Matrix3<f64>, i: &Matrix3<f64>) -> Matrix3<f64> {
-    let si = s * i;
-    let mut out = Matrix3::zeros();
-    for c in 0..3 {
-        for r in c..3 {
-            let x = si.row(r).dot(&s.row(c));
-            out[(r, c)] = x;
-            out[(c, r)] = x;
-        }
-    }
+    let mut out = s * i * s.transpose();
+    mirror_lower(&mut out);
     out
 }
 
@@ -373,9 +366,9 @@ pub(crate) fn inverse_positive(d: &Matrix3<f64>) -> Option<Matrix3<f64>> {
 /// Ũᵀ = S'ᵀ Iᴬ. The joint's own S = S' S_0J, so these are the usual quantities with S_0J
 /// factored out. Keeps Ũ, D⁻¹ and u for the outward pass ([`joint_acceleration`]).
 ///
-/// Iᴬ is symmetric (then Ũ = U, and Iᵃ is computed by one triangle and stays exactly
-/// symmetric) unless an implicit damping matrix is not: those make D, and then Iᴬ below,
-/// unsymmetric, and the general products are used.
+/// Iᴬ is symmetric (then Ũ = U, not computed, and D and Iᵃ get their upper triangles from
+/// the lower ones so that they stay exactly symmetric) unless an implicit damping matrix is
+/// not: those make D, and then Iᴬ below, unsymmetric, and Ũ is computed.
 pub(crate) fn articulate_joint(
     ws: &mut Workspace,
     i: usize,
@@ -403,12 +396,7 @@ pub(crate) fn articulate_joint(
     let u = s_0j * tau - moment_about(&p, &ws.pA[i]);
     let ud = u_mat * dinv;
     let (ia, ut) = if symmetric {
-        let mut out = *ia;
-        for c in 0..6 {
-            for r in c..6 {
-                out[(r, c)] -= ud.row(r).dot(&u_mat.row(c));
-            }
-        }
+        let mut out = ia - ud * u_mat.transpose();
         mirror_lower(&mut out);
         (out, u_mat)
     } else {
