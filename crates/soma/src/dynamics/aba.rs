@@ -2,7 +2,7 @@
 //! about O, O(N), with a floating root and spherical joints.
 
 use super::workspace::{
-    articulate_joint, gravity_acceleration, init_articulated, inverse_positive, joint_acceleration,
+    articulate_joint, gravity_acceleration, init_articulated, inverse_checked, joint_acceleration,
     prepare, root_motion, root_system, tau_at, validate, Workspace,
 };
 use super::{DynamicsError, Forces};
@@ -46,7 +46,7 @@ pub fn forward_dynamics_aba<'w>(
     let singular = || DynamicsError::Singular { body: 1 };
     let yd_root = if model.root() == RootJoint::Pinned {
         let d_rr: Matrix3<f64> = d.fixed_view::<3, 3>(3, 3).into_owned();
-        let dinv = inverse_positive(&d_rr).ok_or_else(singular)?;
+        let dinv = inverse_checked(&d_rr).ok_or_else(singular)?;
         let yd = dinv * rhs.fixed_rows::<3>(3);
         Vector6::new(0.0, 0.0, 0.0, yd[0], yd[1], yd[2])
     } else {

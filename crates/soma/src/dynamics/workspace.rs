@@ -331,16 +331,16 @@ pub(crate) fn mirror_lower<const N: usize>(m: &mut SMatrix<f64, N, N>) {
     }
 }
 
-/// D⁻¹ for a 3x3 D whose leading principal minors are positive (for a symmetric D: positive
-/// definite), by cofactors; None when a minor is not positive or a result not finite.
-pub(crate) fn inverse_positive(d: &Matrix3<f64>) -> Option<Matrix3<f64>> {
+/// D⁻¹ of a 3x3 D by cofactors; None when det D = 0 or a result is not finite (a singular
+/// articulated inertia: massless or inertia-free bodies).
+pub(crate) fn inverse_checked(d: &Matrix3<f64>) -> Option<Matrix3<f64>> {
     let m = |r: usize, c: usize| d[(r, c)];
     let c00 = m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1);
     let c01 = m(1, 2) * m(2, 0) - m(1, 0) * m(2, 2);
     let c02 = m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0);
     let det = m(0, 0) * c00 + m(0, 1) * c01 + m(0, 2) * c02;
     let minor2 = m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0);
-    if !(m(0, 0) > 0.0 && minor2 > 0.0 && det > 0.0) {
+    if det == 0.0 {
         return None;
     }
     let k = 1.0 / det;
@@ -392,7 +392,7 @@ pub(crate) fn articulate_joint(
     if symmetric {
         mirror_lower(&mut d);
     }
-    let dinv = inverse_positive(&d).ok_or(DynamicsError::Singular { body: i + 1 })?;
+    let dinv = inverse_checked(&d).ok_or(DynamicsError::Singular { body: i + 1 })?;
     let u = s_0j * tau - moment_about(&p, &ws.pA[i]);
     let ud = u_mat * dinv;
     let (ia, ut) = if symmetric {
