@@ -19,7 +19,7 @@
 use crate::kinematics::Configuration;
 use crate::model::Model;
 use crate::rotation::{body_fixed_angles_unchecked, Sequence, SINGULARITY_TOLERANCE};
-use nalgebra::{Matrix3, Rotation3, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 /// A range-of-motion limit on the three angles of a joint: α, β, γ the rotations about Bj's
 /// X, Y and Z axes, taken in the order `sequence` (body-fixed; Huston's Bryant angles are
@@ -74,9 +74,44 @@ impl Default for JointProperties {
     }
 }
 
-/// The rotation vector (axis times angle, |φ| ≤ π) of a rotation matrix.
+/// The rotation vector φ (axis times angle, |φ| ≤ π) of a rotation matrix R, accurate to
+/// rounding at every angle. With v = ½ (R32 - R23, R13 - R31, R21 - R12) = sin θ a and
+/// cos θ = ½ (tr R - 1), θ = atan2(|v|, cos θ) and φ = (θ / sin θ) v; near θ = π, where v
+/// vanishes, the axis comes from the symmetric part, R + Rᵀ - 2 cos θ I = 2 (1 - cos θ) a aᵀ,
+/// with v's sign. (The angle from acos(½ (tr R - 1)) alone loses half the digits near θ = 0:
+/// steps of 1e-8 rad that an adaptive integrator at tight tolerances sees as discontinuities of
+/// the springs.)
 pub fn rotation_vector(r: &Matrix3<f64>) -> Vector3<f64> {
-    Rotation3::from_matrix_unchecked(*r).scaled_axis()
+    let v = Vector3::new(
+        r[(2, 1)] - r[(1, 2)],
+        r[(0, 2)] - r[(2, 0)],
+        r[(1, 0)] - r[(0, 1)],
+    ) * 0.5;
+    let s = v.norm();
+    let c = 0.5 * (r[(0, 0)] + r[(1, 1)] + r[(2, 2)] - 1.0);
+    let theta = s.atan2(c);
+    if s == 0.0 && c > 0.0 {
+        return Vector3::zeros();
+    }
+    if c > -0.9 {
+        // sin θ is at least 0.43 of θ here (θ < 2.69 rad): θ / sin θ is well conditioned.
+        return v * (theta / s);
+    }
+    // Near π: the column of the symmetric part with the largest diagonal gives the axis.
+    let sym = (r + r.transpose() - Matrix3::identity() * (2.0 * c)) * (0.5 / (1.0 - c));
+    let k = (0..3)
+        .max_by(|&a, &b| sym[(a, a)].total_cmp(&sym[(b, b)]))
+        .unwrap_or(0);
+    let mut axis = sym.column(k).into_owned();
+    let n = axis.norm();
+    if n == 0.0 {
+        return Vector3::zeros();
+    }
+    axis /= n;
+    if axis.dot(&v) < 0.0 {
+        axis = -axis;
+    }
+    axis * theta
 }
 
 /// Add the passive moments of every joint with properties (`props[k-1]` for body k; body 1's
@@ -425,6 +460,7 @@ pub(crate) fn passive(
 mod tests {
     use super::*;
     use crate::anthropometry::load_builtin;
+    use nalgebra::Rotation3;
 
     /// The six Tait-Bryan sequences.
     const TAIT_BRYAN: [Sequence; 6] = [
@@ -782,5 +818,43 @@ mod tests {
             }
         }
         assert!(within > 500 && not_within > 500, "{within} {not_within}");
+    }
+
+    #[test]
+    fn rotation_vectors_are_accurate_at_every_angle() {
+        // φ of Rot(a θ) is a θ to rounding, from 1e-12 rad (where acos of the trace gives 0)
+        // through π.
+        use std::f64::consts::PI;
+        let mut r = crate::test_util::Lcg(3);
+        for _ in 0..200 {
+            let a = Vector3::new(r.next(), r.next(), r.next()).normalize();
+            for theta in [
+                1e-12,
+                1e-9,
+                1e-6,
+                1e-3,
+                0.5,
+                2.0,
+                2.7,
+                3.0,
+                PI - 1e-6,
+                PI - 1e-9,
+            ] {
+                let rot = Rotation3::new(a * theta).into_inner();
+                let phi = rotation_vector(&rot);
+                let err = (phi - a * theta).norm();
+                let bound = if theta > 3.0 {
+                    1e-8
+                } else {
+                    1e-15 * theta.max(1e-3) * 10.0
+                };
+                assert!(err <= bound, "θ {theta}: error {err:e} (bound {bound:e})");
+            }
+            assert_eq!(rotation_vector(&Matrix3::identity()), Vector3::zeros());
+            let half = rotation_vector(&Rotation3::new(a * PI).into_inner());
+            assert!(
+                (half.norm() - PI).abs() < 1e-12 && half.normalize().dot(&a).abs() > 1.0 - 1e-12
+            );
+        }
     }
 }
