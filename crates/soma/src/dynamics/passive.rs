@@ -141,9 +141,6 @@ pub fn add_passive_moments_and_damping(
     tau: &mut [f64],
     damping: &mut [Matrix3<f64>],
 ) -> f64 {
-    for d in damping.iter_mut() {
-        *d = Matrix3::zeros();
-    }
     passive(model, cfg, y, props, None, tau, Some(damping), None)
 }
 
@@ -163,9 +160,6 @@ pub fn add_passive_moments_and_jacobians(
     damping: &mut [Matrix3<f64>],
     stiffness: &mut [Matrix3<f64>],
 ) -> f64 {
-    for d in damping.iter_mut().chain(stiffness.iter_mut()) {
-        *d = Matrix3::zeros();
-    }
     passive(
         model,
         cfg,
@@ -353,8 +347,7 @@ fn limit_angles(sequence: Sequence, s: &Matrix3<f64>) -> ([f64; 3], Matrix3<f64>
 }
 
 /// The passive moments into `tau`, and C_k and K_k into `damping` and `stiffness` when given
-/// (see [`add_passive_moments_and_jacobians`]; entries of joints without properties are left
-/// as they are). `arcs[k-1]` (optional), made by [`LimitArcs::new`] from body k's limits, lets
+/// (see [`add_passive_moments_and_jacobians`]; zero for joints without properties). `arcs[k-1]` (optional), made by [`LimitArcs::new`] from body k's limits, lets
 /// a joint whose angles are all well within their limits skip the angles' decomposition.
 /// Returns the springs' potential energy, J. Allocates nothing.
 #[allow(clippy::too_many_arguments)]
@@ -368,6 +361,12 @@ pub(crate) fn passive(
     mut damping: Option<&mut [Matrix3<f64>]>,
     mut stiffness: Option<&mut [Matrix3<f64>]>,
 ) -> f64 {
+    for m in [damping.as_deref_mut(), stiffness.as_deref_mut()]
+        .into_iter()
+        .flatten()
+    {
+        m.fill(Matrix3::zeros());
+    }
     let mut potential = 0.0;
     for (i, p) in props.iter().enumerate().take(model.len()) {
         let Some(p) = p else { continue };

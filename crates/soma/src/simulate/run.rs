@@ -54,14 +54,19 @@ impl RunSettings {
     pub fn fixed_step(&self) -> Option<(f64, usize)> {
         match self.method {
             Method::Rk4 { step } | Method::SemiImplicitEuler { step } => {
-                let dt_out = 1.0 / self.output_rate;
-                // The tolerance keeps a step that divides the interval up to rounding whole.
-                let m = ((dt_out / step) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
-                Some((dt_out / m as f64, m))
+                Some(fitted_step(step, self.output_rate))
             }
             Method::Dopri5(_) | Method::Dop853(_) => None,
         }
     }
+}
+
+/// [`RunSettings::fixed_step`] for a requested `step` and `output_rate`.
+fn fitted_step(step: f64, output_rate: f64) -> (f64, usize) {
+    let dt_out = 1.0 / output_rate;
+    // The tolerance keeps a step that divides the interval up to rounding whole.
+    let m = ((dt_out / step) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
+    (dt_out / m as f64, m)
 }
 
 /// How a run ended.
@@ -250,7 +255,7 @@ pub fn run<R: Recorder>(
     match settings.method {
         Method::Rk4 { step } | Method::SemiImplicitEuler { step } => {
             let implicit = matches!(settings.method, Method::SemiImplicitEuler { .. });
-            let (h0, per_out) = settings.fixed_step().unwrap_or((step, 1));
+            let (h0, per_out) = fitted_step(step, settings.output_rate);
             let total = ((settings.duration / h0) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
             for i in 0..total {
                 // The last step ends at the duration.

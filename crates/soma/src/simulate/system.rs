@@ -395,8 +395,6 @@ impl<'a> System<'a> {
         // Passive joint moments.
         self.tau.fill(0.0);
         self.elastic = if let Some(h) = implicit {
-            self.joint_damping.fill(Matrix3::zeros());
-            self.joint_stiffness.fill(Matrix3::zeros());
             let e = passive(
                 self.model,
                 &self.cfg,
