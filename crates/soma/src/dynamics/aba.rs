@@ -1,5 +1,5 @@
 //! Forward dynamics by the articulated body algorithm (Featherstone 2008, Section 7.3), in R
-//! about O, O(N), with a floating root and spherical joints.
+//! about O1, O(N), with a floating root and spherical joints.
 
 use super::workspace::{
     articulate_joint, gravity_acceleration, init_articulated, inverse_checked, joint_acceleration,
@@ -55,7 +55,7 @@ pub fn forward_dynamics_aba<'w>(
     if yd_root.iter().any(|x| !x.is_finite()) {
         return Err(singular());
     }
-    ws.a[0] = a_in + root_motion(&ws.kin.p_OOk_0[0], &yd_root);
+    ws.a[0] = a_in + root_motion(&yd_root);
     ws.ydot.rows_mut(0, 6).copy_from(&yd_root);
     // Outward: accelerations.
     for i in 1..n {

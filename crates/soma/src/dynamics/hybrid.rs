@@ -1,5 +1,5 @@
 //! Hybrid dynamics by the articulated body algorithm (Featherstone 2008, Section 9.2), in R
-//! about O, O(N): some joints follow prescribed accelerations, the others move freely under
+//! about O1, O(N): some joints follow prescribed accelerations, the others move freely under
 //! the forces; one pass gives the free accelerations and the generalized forces the prescribed
 //! joints take. Optionally with linearly implicit damping for a velocity step of length h
 //! (the stiff dissipative forces of joints and contacts, taken at the end of the step).
@@ -11,7 +11,7 @@
 //!
 //! Implicit damping: with a the accelerations of a velocity step y⁺ = y + h a, a joint's
 //! damping moment at the end of the step is τ(y⁺) ≈ τ(y) - h C_k a_k (C_k = -∂τ_k/∂ŷ_k), and a
-//! body's damping force f(v⁺) ≈ f(v) - h B_k a_k,true (B_k = -∂f_k/∂v_k, spatial, in R about O).
+//! body's damping force f(v⁺) ≈ f(v) - h B_k a_k,true (B_k = -∂f_k/∂v_k, spatial, in R about O1).
 //! Moving the terms in a to the left adds h C_k to the joint's D = SᵀIᴬS and h B_k to the body's
 //! inertia: M + h (C + Jᵀ B J) in the equations of motion, in O(N). Since the algorithm
 //! carries gravity as a fictitious acceleration of the base, a_int = a_true - a_g, the body
@@ -38,7 +38,7 @@ pub struct ImplicitDamping<'a> {
     /// Empty: none.
     pub joint: &'a [Matrix3<f64>],
     /// B_k = -∂f_k/∂v_k for each body at index k-1: the damping of the external forces on the
-    /// body with respect to its spatial velocity (ω, v_O), spatial, in R about O. Empty: none.
+    /// body with respect to its spatial velocity (ω, v_O1), spatial, in R about O1 (the point of R where O1 is). Empty: none.
     pub body: &'a [Matrix6<f64>],
 }
 
@@ -163,7 +163,7 @@ fn hybrid_core(
         let j = b.lower - 1;
         if prescribed[i + 1] {
             let ia = ws.IA[i];
-            let s_yd = rotation_about(&ws.kin.p_OOk_0[i], &(ws.kin.S_0K[j] * yd_p(i)));
+            let s_yd = rotation_about(&ws.p_O1Ok_0[i], &(ws.kin.S_0K[j] * yd_p(i)));
             let pa: Vector6<f64> = ws.pA[i] + ia * (ws.c[i] + s_yd);
             ws.IA[j] += ia;
             ws.pA[j] += pa;
@@ -235,14 +235,14 @@ fn hybrid_core(
         ws.tau[l] = if fixed { total[l] } else { tau_root[l] };
         ws.ydot[l] = yd[l];
     }
-    ws.a[0] = a0 + root_motion(&ws.kin.p_OOk_0[0], &yd);
+    ws.a[0] = a0 + root_motion(&yd);
     // Outward: accelerations, and the forces of the prescribed joints.
     for i in 1..n {
         let j = model.bodies()[i].lower - 1;
         let o = 3 * i + 3;
         if prescribed[i + 1] {
             let ydd = yd_p(i);
-            let p = ws.kin.p_OOk_0[i];
+            let p = ws.p_O1Ok_0[i];
             let s_0j = ws.kin.S_0K[j];
             ws.a[i] = ws.a[j] + ws.c[i] + rotation_about(&p, &(s_0j * ydd));
             let f: Vector6<f64> = ws.IA[i] * ws.a[i] + ws.pA[i];
@@ -281,12 +281,12 @@ where
     lu.solve(b)
 }
 
-/// The spatial damping B = Gᵀ C G (in R about O) of a force F(v_P) at a point P (p_OP in R, m)
-/// with C = -∂F/∂v_P (3x3, N s/m), where v_P = G (ω, v_O) = v_O + ω × p_OP. Exactly
-/// symmetric when C is.
-pub fn point_damping(p_OP: &Vector3<f64>, c: &Matrix3<f64>) -> Matrix6<f64> {
+/// The spatial damping B = Gᵀ C G (in R about O1, the point of R where the root's origin is)
+/// of a force F(v_P) at a point P (`p_O1P`, from O1, R components, m) with C = -∂F/∂v_P (3x3,
+/// N s/m), where v_P = G (ω, v_O1) = v_O1 + ω × p_O1P. Exactly symmetric when C is.
+pub fn point_damping(p_O1P: &Vector3<f64>, c: &Matrix3<f64>) -> Matrix6<f64> {
     let mut g = Matrix6x3::zeros().transpose();
-    let px = p_OP.cross_matrix();
+    let px = p_O1P.cross_matrix();
     g.fixed_view_mut::<3, 3>(0, 0).copy_from(&(-px));
     g.fixed_view_mut::<3, 3>(0, 3)
         .copy_from(&Matrix3::identity());
@@ -562,7 +562,8 @@ mod tests {
             hybrid_dynamics_aba(&m, &cfg, &y, &f, &[false; 18], &[0.0; 54], None, &mut ws).unwrap();
             let mut body = vec![Matrix6::zeros(); 17];
             for k in [13, 16, 5] {
-                let p = ws.kin.p_OOk_0[k] + Vector3::new(r.next(), r.next(), r.next()) * 0.1;
+                let p = ws.kin.p_OOk_0[k] - ws.kin.p_OOk_0[0]
+                    + Vector3::new(r.next(), r.next(), r.next()) * 0.1;
                 let c = Matrix3::from_diagonal(&Vector3::new(3000.0, 3000.0, 500.0))
                     + skew(&mut r, 400.0);
                 body[k] = point_damping(&p, &c);
@@ -578,7 +579,7 @@ mod tests {
             hybrid_dynamics_aba(&m, &cfg, &y, &f, &fixed, &yd_p, Some(&imp), &mut ws).unwrap();
             let a = ws.ydot.clone_owned();
             let a_g = -gravity_acceleration(&f.gravity);
-            // τ - h C a (free joints), and the body damping as loads at O.
+            // τ - h C a (free joints), and the body damping as loads at O1.
             let mut tau2 = tau.clone();
             for k in 0..17 {
                 if fixed[k + 1] {
@@ -596,7 +597,7 @@ mod tests {
                     let s = ws.kin.S_0K[k];
                     ExternalLoad {
                         body: k + 1,
-                        p_OkP_K: s.transpose() * (-ws.kin.p_OOk_0[k]),
+                        p_OkP_K: s.transpose() * (ws.kin.p_OOk_0[0] - ws.kin.p_OOk_0[k]),
                         force: spatial::lin(&fk),
                         moment: spatial::ang(&fk),
                         frame: LoadFrame::Inertial,

@@ -17,7 +17,9 @@
 //! | `energy.rs` | kinetic and potential energy, power of each force |
 //! | `passive.rs` | passive joint moments: springs, damping, friction, range-of-motion limits |
 //!
-//! The recursive algorithms work with spatial vectors in R about O ([`crate::spatial`]).
+//! The recursive algorithms work with spatial vectors ([`crate::spatial`]) in R about O1: the
+//! point of R where the root's origin is at the configuration evaluated, not O, so that a body
+//! far from O keeps the digits of its inertias.
 
 #![allow(non_snake_case)]
 

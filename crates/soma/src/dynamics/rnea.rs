@@ -1,5 +1,5 @@
 //! Inverse dynamics by the recursive Newton-Euler algorithm (Featherstone, Rigid Body Dynamics
-//! Algorithms, 2008, Section 5.3), in R about O, O(N).
+//! Algorithms, 2008, Section 5.3), in R about O1, O(N).
 
 use super::workspace::{
     gravity_acceleration, moment_about, prepare, root_force, root_motion, rotation_about, validate,
@@ -38,11 +38,11 @@ pub fn inverse_dynamics<'w>(
     for (i, b) in model.bodies().iter().enumerate() {
         if b.lower == 0 {
             let yd = nalgebra::Vector6::from_column_slice(&ydot[0..6]);
-            ws.a[i] = a0 + root_motion(&ws.kin.p_OOk_0[i], &yd) + ws.c[i];
+            ws.a[i] = a0 + root_motion(&yd) + ws.c[i];
         } else {
             let j = b.lower - 1;
             let yd = Vector3::new(ydot[3 * i + 3], ydot[3 * i + 4], ydot[3 * i + 5]);
-            let s_yd = rotation_about(&ws.kin.p_OOk_0[i], &(ws.kin.S_0K[j] * yd));
+            let s_yd = rotation_about(&ws.p_O1Ok_0[i], &(ws.kin.S_0K[j] * yd));
             ws.a[i] = ws.a[j] + s_yd + ws.c[i];
         }
         let h = ws.I[i] * ws.v[i];
@@ -52,11 +52,11 @@ pub fn inverse_dynamics<'w>(
     for i in (0..n).rev() {
         let b = &model.bodies()[i];
         if b.lower == 0 {
-            let t = root_force(&ws.kin.p_OOk_0[i], &ws.f[i]);
+            let t = root_force(&ws.f[i]);
             ws.tau.rows_mut(0, 6).copy_from(&t);
         } else {
             let s_0j = ws.kin.S_0K[b.lower - 1];
-            let t = s_0j.transpose() * moment_about(&ws.kin.p_OOk_0[i], &ws.f[i]);
+            let t = s_0j.transpose() * moment_about(&ws.p_O1Ok_0[i], &ws.f[i]);
             ws.tau.rows_mut(3 * i + 3, 3).copy_from(&t);
             let fi = ws.f[i];
             ws.f[b.lower - 1] += fi;

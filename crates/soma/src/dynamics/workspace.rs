@@ -33,7 +33,13 @@ impl std::ops::Deref for MassMatrix {
 pub struct Workspace {
     /// Kinematics (orientations, positions, velocities, accelerations).
     pub kin: Data,
-    /// Spatial inertia of each body about O in R.
+    /// Ok from the reference point of the spatial quantities, R components, m: the point of R
+    /// where O1 is at this configuration (so the root's entry is zero). Taking the spatial
+    /// quantities about it rather than about O keeps their digits when the body is far from O
+    /// (a body 100 m from O has rotational inertias about O of 1e6 kg m^2 in which those of
+    /// a hand, 1e-3 kg m^2, would keep only 7 digits).
+    pub(crate) p_O1Ok_0: Vec<Vector3<f64>>,
+    /// Spatial inertia of each body about O1 in R.
     pub(crate) I: Vec<RigidInertia>,
     /// Spatial velocity, bias acceleration, acceleration and force of each body.
     pub(crate) v: Vec<Vector6<f64>>,
@@ -42,7 +48,7 @@ pub struct Workspace {
     pub(crate) f: Vec<Vector6<f64>>,
     /// External spatial force on each body.
     pub(crate) f_ext: Vec<Vector6<f64>>,
-    /// Articulated-body quantities, in R about O: the articulated inertia Iᴬ and bias force pᴬ
+    /// Articulated-body quantities, in R about O1: the articulated inertia Iᴬ and bias force pᴬ
     /// of each body, and for each free joint (index 0 unused) Ũ = Iᴬᵀ S', D⁻¹ and u with the
     /// joint's motion subspace S' = [1; [p×]] in R components (see [`articulate_joint`]).
     pub(crate) IA: Vec<Matrix6<f64>>,
@@ -74,6 +80,7 @@ impl Workspace {
         let dof = 3 * n + 3;
         Workspace {
             kin: Data::new(model),
+            p_O1Ok_0: vec![Vector3::zeros(); n],
             I: vec![RigidInertia::new(0.0, &Vector3::zeros(), &Matrix3::zeros()); n],
             v: vec![Vector6::zeros(); n],
             c: vec![Vector6::zeros(); n],
@@ -164,17 +171,19 @@ pub(crate) fn prepare_spatial(
     ws: &mut Workspace,
 ) {
     let kin = &ws.kin;
+    let p_oo1 = kin.p_OOk_0[0];
     for (i, b) in model.bodies().iter().enumerate() {
         let i_g = rotate_symmetric(&kin.S_0K[i], &b.I_Gk_K.matrix);
-        ws.I[i] = RigidInertia::new(b.mass, &kin.p_OGk_0[i], &i_g);
+        ws.p_O1Ok_0[i] = kin.p_OOk_0[i] - p_oo1;
+        ws.I[i] = RigidInertia::new(b.mass, &(kin.p_OGk_0[i] - p_oo1), &i_g);
         ws.f_ext[i] = Vector6::zeros();
         let w_hat = Vector3::new(y[3 * i + 3], y[3 * i + 4], y[3 * i + 5]);
-        let p = kin.p_OOk_0[i];
+        let p = ws.p_O1Ok_0[i];
         if b.lower == 0 {
+            // About O1 itself: [ω1; v_O1], and Ṡ_root y = [0; v_O1 × ω1] (the reference
+            // point is fixed in R, O1 moves from it).
             let v_o1 = Vector3::new(y[0], y[1], y[2]);
-            // v(O) = v(O1) + ω × (O - O1) = v(O1) + p_O1 × ω.
-            ws.v[i] = join(&w_hat, &(v_o1 + p.cross(&w_hat)));
-            // Ṡ_root y = [0; v_O1 × ω1].
+            ws.v[i] = join(&w_hat, &v_o1);
             ws.c[i] = join(&Vector3::zeros(), &v_o1.cross(&w_hat));
         } else {
             let j = b.lower - 1;
@@ -191,7 +200,7 @@ pub(crate) fn prepare_spatial(
             super::LoadFrame::Inertial => (l.force, l.moment),
             LoadFrame::Body => (S * l.force, S * l.moment),
         };
-        let p = ws.kin.p_OOk_0[i] + S * l.p_OkP_K;
+        let p = ws.p_O1Ok_0[i] + S * l.p_OkP_K;
         ws.f_ext[i] += spatial::force_at(&p, &f, &n);
     }
 }
@@ -204,8 +213,8 @@ fn rotate_symmetric(s: &Matrix3<f64>, i: &Matrix3<f64>) -> Matrix3<f64> {
     out
 }
 
-/// The spatial motion (R, about O) of a rotation with angular velocity `w` (R components)
-/// about the point `p` (from O, R components, m): `[w; p × w]`. For a spherical joint at p,
+/// The spatial motion (R, about O1) of a rotation with angular velocity `w` (R components)
+/// about the point `p` (from O1, R components, m): `[w; p × w]`. For a spherical joint at p,
 /// S ŷ = [w; p × w] with w = S_0J ŷ: the joint's motion subspace in R components is
 /// S' = [1; [p×]].
 #[inline]
@@ -213,26 +222,25 @@ pub(crate) fn rotation_about(p: &Vector3<f64>, w: &Vector3<f64>) -> Vector6<f64>
     join(w, &p.cross(w))
 }
 
-/// S'ᵀ f for S' = [1; [p×]]: the moment about the point `p` (from O, R components, m) of the
-/// spatial force f = [n_O; F] (R, about O), n_O - p × F, N m, R components.
+/// S'ᵀ f for S' = [1; [p×]]: the moment about the point `p` (from O1, R components, m) of the
+/// spatial force f = [n_O1; F] (R, about O1), n_O1 - p × F, N m, R components.
 #[inline]
 pub(crate) fn moment_about(p: &Vector3<f64>, f: &Vector6<f64>) -> Vector3<f64> {
     ang(f) - p.cross(&lin(f))
 }
 
-/// S_root ẏ_root: the spatial motion (R, about O) of the root's speeds or their rates
-/// `yd = [v_O1; ω_1]` (R components), O1 at `p`: `[ω_1; v_O1 + p × ω_1]`.
+/// S_root ẏ_root: the spatial motion (R, about O1) of the root's speeds or their rates
+/// `yd = [v_O1; ω_1]` (R components): `[ω_1; v_O1]` (the reference point is O1's position).
 #[inline]
-pub(crate) fn root_motion(p: &Vector3<f64>, yd: &Vector6<f64>) -> Vector6<f64> {
-    let w = Vector3::new(yd[3], yd[4], yd[5]);
-    join(&w, &(Vector3::new(yd[0], yd[1], yd[2]) + p.cross(&w)))
+pub(crate) fn root_motion(yd: &Vector6<f64>) -> Vector6<f64> {
+    Vector6::new(yd[3], yd[4], yd[5], yd[0], yd[1], yd[2])
 }
 
-/// S_rootᵀ f: the generalized forces of the root's speeds for a spatial force f = [n_O; F]
-/// (R, about O), O1 at `p`: `[F; n_O - p × F]` (N, N m, R components).
+/// S_rootᵀ f: the generalized forces of the root's speeds for a spatial force f = [n_O1; F]
+/// (R, about O1): `[F; n_O1]` (N, N m, R components).
 #[inline]
-pub(crate) fn root_force(p: &Vector3<f64>, f: &Vector6<f64>) -> Vector6<f64> {
-    join(&lin(f), &moment_about(p, f))
+pub(crate) fn root_force(f: &Vector6<f64>) -> Vector6<f64> {
+    Vector6::new(f[3], f[4], f[5], f[0], f[1], f[2])
 }
 
 /// The gravity load as a fictitious acceleration of R: `[0; -g]`.
@@ -271,8 +279,8 @@ pub(crate) fn init_articulated(
     }
 }
 
-/// U = Iᴬ S' for the motion subspace S' = [1; [p×]] (rotations about the point `p`, from O,
-/// R components) and a spatial inertia `ia` (R, about O), by cross products with p instead
+/// U = Iᴬ S' for the motion subspace S' = [1; [p×]] (rotations about the point `p`, from O1,
+/// R components) and a spatial inertia `ia` (R, about O1), by cross products with p instead
 /// of a 6x6 product: row r of Iᴬ [0; [p×]] is (row r of Iᴬ's right half) × p.
 #[inline]
 fn motion_columns(ia: &Matrix6<f64>, p: &Vector3<f64>) -> Matrix6x3 {
@@ -360,7 +368,7 @@ pub(crate) fn inverse_checked(d: &Matrix3<f64>) -> Option<Matrix3<f64>> {
 
 /// One inward step of the articulated body algorithm at the spherical joint of body index `i`
 /// onto its lower body `j` (Featherstone 2008, Eq. 7.38-7.41), in R components: with
-/// S' = [1; [p×]] (p = O_i from O), U = Iᴬ S', D = S'ᵀ U (+ S_0J `damping` S_0Jᵀ, the h C of an
+/// S' = [1; [p×]] (p = O_i from O1), U = Iᴬ S', D = S'ᵀ U (+ S_0J `damping` S_0Jᵀ, the h C of an
 /// implicit step, C in Bj's frame), u = S_0J τ - S'ᵀ pᴬ (`tau` in Bj's frame, N m), then
 /// Iᵃ = Iᴬ - U D⁻¹ Ũᵀ and pᵃ = pᴬ + Iᵃ c + U D⁻¹ u added to the lower body's, with
 /// Ũᵀ = S'ᵀ Iᴬ. The joint's own S = S' S_0J, so these are the usual quantities with S_0J
@@ -376,7 +384,7 @@ pub(crate) fn articulate_joint(
     tau: Vector3<f64>,
     damping: Option<Matrix3<f64>>,
 ) -> Result<(), DynamicsError> {
-    let p = ws.kin.p_OOk_0[i];
+    let p = ws.p_O1Ok_0[i];
     let s_0j = ws.kin.S_0K[j];
     let ia = &ws.IA[i];
     let symmetric = is_symmetric(ia) && damping.as_ref().is_none_or(is_symmetric);
@@ -418,28 +426,24 @@ pub(crate) fn articulate_joint(
 pub(crate) fn joint_acceleration(ws: &mut Workspace, i: usize, j: usize) -> Vector3<f64> {
     let a_in = ws.a[j] + ws.c[i];
     let yd = ws.Dinv[i] * (ws.u[i] - ws.U[i].transpose() * a_in);
-    ws.a[i] = a_in + rotation_about(&ws.kin.p_OOk_0[i], &yd);
+    ws.a[i] = a_in + rotation_about(&ws.p_O1Ok_0[i], &yd);
     ws.kin.S_0K[j].transpose() * yd
 }
 
 /// The root's equations D ẏ_root = rhs (Featherstone 2008, Section 7.3, the root as a
-/// 6-degree-of-freedom joint on the fixed base R): D = S_rootᵀ Iᴬ S_root and rhs = -S_rootᵀ (pᴬ + Iᴬ a0) without
-/// the root's τ, for the base acceleration `a0` (gravity, and c_1), with
-/// S_root = [[0, 1], [1, [p×]]] (translation of O1 in R, then rotation of B1 about O1 at p).
+/// 6-degree-of-freedom joint on the fixed base R): D = S_rootᵀ Iᴬ S_root and
+/// rhs = -S_rootᵀ (pᴬ + Iᴬ a0) without the root's τ, for the base acceleration `a0` (gravity,
+/// and c_1), with S_root = [[0, 1], [1, 0]] (translation of O1 in R, then rotation of B1 about
+/// O1, the reference point): D = [[Iᴬ_FF, Iᴬ_Fn], [Iᴬ_nF, Iᴬ_nn]] by blocks of Iᴬ = [[Iᴬ_nn,
+/// Iᴬ_nF], [Iᴬ_Fn, Iᴬ_FF]] (moment rows first).
 pub(crate) fn root_system(ws: &Workspace, a0: &Vector6<f64>) -> (Matrix6<f64>, Vector6<f64>) {
     let ia = &ws.IA[0];
-    let p = ws.kin.p_OOk_0[0];
-    let u_rot = motion_columns(ia, &p);
-    let ut_rot = force_rows(ia, &p);
-    let d_rr = rotational_inertia(&u_rot, &p);
     let mut d = Matrix6::zeros();
-    d.fixed_view_mut::<3, 3>(0, 0)
-        .copy_from(&ia.fixed_view::<3, 3>(3, 3));
-    d.fixed_view_mut::<3, 3>(0, 3)
-        .copy_from(&u_rot.fixed_view::<3, 3>(3, 0));
-    d.fixed_view_mut::<3, 3>(3, 0)
-        .copy_from(&ut_rot.fixed_view::<3, 3>(3, 0).transpose());
-    d.fixed_view_mut::<3, 3>(3, 3).copy_from(&d_rr);
-    let rhs = -root_force(&p, &(ws.pA[0] + ia * a0));
+    for r in 0..6 {
+        for c in 0..6 {
+            d[(r, c)] = ia[((r + 3) % 6, (c + 3) % 6)];
+        }
+    }
+    let rhs = -root_force(&(ws.pA[0] + ia * a0));
     (d, rhs)
 }

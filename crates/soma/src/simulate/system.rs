@@ -449,7 +449,8 @@ impl<'a> System<'a> {
             let (f, depth, applied) = if let Some(h) = implicit {
                 let g = ground_contact(&self.setup.ground, &p, &v);
                 if g.depth > 0.0 {
-                    self.body_damping[i] += point_damping(&p, &(g.damping + g.stiffness * h));
+                    let p_o1p = p - kin.p_OOk_0[0];
+                    self.body_damping[i] += point_damping(&p_o1p, &(g.damping + g.stiffness * h));
                 }
                 (g.force, g.depth, g.force - g.stiffness * v * h)
             } else {

@@ -206,10 +206,10 @@ fn check_self_rotation(m: &Model, mem: &Memory) {
     assert!(angle > 0.05, "the trunk turned only {angle} rad");
 }
 
-#[test]
-fn energy_is_conserved_without_damping_or_contact() {
-    let m = male();
-    let mut s = setup(&m);
+/// A body with undamped nonlinear springs in every joint, in a random posture and with random
+/// speeds, under gravity, with nothing else acting.
+fn springy_free_body(m: &Model) -> (Setup, Configuration, Vec<f64>) {
+    let mut s = setup(m);
     s.joints = (0..17)
         .map(|k| {
             (k > 0).then_some(JointProperties {
@@ -228,8 +228,15 @@ fn energy_is_conserved_without_damping_or_contact() {
             }
         })
         .collect();
-    let cfg = Configuration::from_coordinates(&m, &q).unwrap();
+    let cfg = Configuration::from_coordinates(m, &q).unwrap();
     let y: Vec<f64> = (0..54).map(|i| 0.5 * ((i as f64) * 0.6).cos()).collect();
+    (s, cfg, y)
+}
+
+#[test]
+fn energy_is_conserved_without_damping_or_contact() {
+    let m = male();
+    let (s, cfg, y) = springy_free_body(&m);
     let (mem, out) = simulate(&m, &s, &cfg, &y, 10.0, 20.0, tight());
     assert!(matches!(out, Outcome::Completed { .. }), "{out:?}");
     let e0 = mem.energy[0].total;
@@ -515,5 +522,42 @@ fn semi_implicit_euler_damps_and_matches_dopri5_before_impact() {
     assert!(
         rise <= 0.5 && rise_dp5 <= 0.5,
         "rise {rise} J (dopri5 {rise_dp5} J)"
+    );
+}
+
+/// Far from O the dynamics keep their digits: the springy body of the energy test, falling
+/// freely for 6 s (176 m below O at the end), needs the steps it needs in zero gravity, where
+/// it stays near O; the motion relative to the mass centre is the same (Galilean invariance).
+/// With the spatial quantities taken about O, the rotational inertias of the hands about O grew
+/// to 1e4 times their own and the step control, at rtol 1e-11, saw their rounding as error: the
+/// steps collapsed after 5 s (1,525,944 steps against 7,337).
+#[test]
+fn free_fall_far_from_the_origin_steps_like_zero_gravity() {
+    let m = male();
+    let (mut s, cfg, y) = springy_free_body(&m);
+    let method = Method::Dop853(Tolerances {
+        rtol: 1e-11,
+        atol: 1e-12,
+        max_step: 0.01,
+        min_step: 1e-10,
+    });
+    let mut steps = [0usize; 2];
+    for (k, g) in [0.0, 9.81].into_iter().enumerate() {
+        s.gravity = Vector3::new(0.0, 0.0, -g);
+        let (mem, out) = simulate(&m, &s, &cfg, &y, 6.0, 20.0, method);
+        let Outcome::Completed { steps: n, .. } = out else {
+            panic!("g = {g}: {out:?}");
+        };
+        steps[k] = n;
+        let drop = mem.mass_center[0].z - mem.mass_center.last().unwrap().z;
+        if g > 0.0 {
+            assert!(drop > 170.0, "fell only {drop} m");
+        }
+    }
+    assert!(
+        steps[1] as f64 <= 1.1 * steps[0] as f64,
+        "{} steps in free fall against {} in zero gravity",
+        steps[1],
+        steps[0]
     );
 }
