@@ -76,15 +76,30 @@ impl RigidInertia {
 
     /// The 6x6 matrix, `[[Ī, [h×]], [[h×]ᵀ, m 1]]`.
     pub fn matrix(&self) -> Matrix6<f64> {
-        let hx = self.h.cross_matrix();
         let mut out = Matrix6::zeros();
-        out.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.i_o);
-        out.fixed_view_mut::<3, 3>(0, 3).copy_from(&hx);
-        out.fixed_view_mut::<3, 3>(3, 0).copy_from(&(-hx));
-        for k in 3..6 {
-            out[(k, k)] = self.mass;
-        }
+        self.write_matrix(&mut out);
         out
+    }
+
+    /// [`RigidInertia::matrix`] written into `out` (every entry).
+    #[inline]
+    pub fn write_matrix(&self, out: &mut Matrix6<f64>) {
+        let (m, h) = (self.mass, self.h);
+        for c in 0..3 {
+            for r in 0..3 {
+                out[(r, c)] = self.i_o[(r, c)];
+                out[(r + 3, c + 3)] = if r == c { m } else { 0.0 };
+            }
+        }
+        // [h×] = [[0, -hz, hy], [hz, 0, -hx], [-hy, hx, 0]] top right, its transpose
+        // (= -[h×]) bottom left.
+        let hx = [[0.0, -h.z, h.y], [h.z, 0.0, -h.x], [-h.y, h.x, 0.0]];
+        for r in 0..3 {
+            for c in 0..3 {
+                out[(r, c + 3)] = hx[r][c];
+                out[(c + 3, r)] = hx[r][c];
+            }
+        }
     }
 }
 

@@ -17,11 +17,10 @@
 //! carries gravity as a fictitious acceleration of the base, a_int = a_true - a_g, the body
 //! term also adds h B_k a_g to the bias.
 
-use super::workspace::Matrix6x3;
 use super::workspace::{
     articulate_joint, gravity_acceleration, init_articulated, is_symmetric, joint_acceleration,
-    mirror_lower, moment_about, prepare, prepare_spatial, root_motion, root_system, rotation_about,
-    tau_at, validate, Workspace,
+    moment_about, prepare, prepare_spatial, root_motion, root_system, rotation_about, tau_at,
+    validate, Workspace,
 };
 use super::{DynamicsError, Forces};
 use crate::kinematics::Configuration;
@@ -285,16 +284,49 @@ where
 /// of a force F(v_P) at a point P (`p_O1P`, from O1, R components, m) with C = -∂F/∂v_P (3x3,
 /// N s/m), where v_P = G (ω, v_O1) = v_O1 + ω × p_O1P. Exactly symmetric when C is.
 pub fn point_damping(p_O1P: &Vector3<f64>, c: &Matrix3<f64>) -> Matrix6<f64> {
-    let mut g = Matrix6x3::zeros().transpose();
-    let px = p_O1P.cross_matrix();
-    g.fixed_view_mut::<3, 3>(0, 0).copy_from(&(-px));
-    g.fixed_view_mut::<3, 3>(0, 3)
-        .copy_from(&Matrix3::identity());
-    let mut b = g.transpose() * c * g;
-    if is_symmetric(c) {
-        mirror_lower(&mut b);
-    }
+    let mut b = Matrix6::zeros();
+    add_point_damping(&mut b, p_O1P, c);
     b
+}
+
+/// `b += ` [`point_damping`]`(p_O1P, c)`, in closed form: with G = [-[p×], 1],
+/// B = [[[p×] C' , [p×] C], [C', C]] where C' = -C [p×] (row r of C' is p × row r of C).
+pub(crate) fn add_point_damping(b: &mut Matrix6<f64>, p_O1P: &Vector3<f64>, c: &Matrix3<f64>) {
+    let p = p_O1P;
+    let cross = |x: [f64; 3]| {
+        [
+            p.y * x[2] - p.z * x[1],
+            p.z * x[0] - p.x * x[2],
+            p.x * x[1] - p.y * x[0],
+        ]
+    };
+    // C' = -C [p×], row by row.
+    let mut cp = [[0.0; 3]; 3];
+    for (r, row) in cp.iter_mut().enumerate() {
+        *row = cross([c[(r, 0)], c[(r, 1)], c[(r, 2)]]);
+    }
+    // [p×] C' and [p×] C, column by column; [p×] C' gets its upper triangle from the lower
+    // one when C is symmetric (the blocks [p×] C and C' are then each other's transposes
+    // exactly: they are the same cross products).
+    let mut ww = [[0.0; 3]; 3];
+    for k in 0..3 {
+        ww[k] = cross([cp[0][k], cp[1][k], cp[2][k]]);
+    }
+    if is_symmetric(c) {
+        // ww[k][r] is entry (r, k): the entries above the diagonal from those below.
+        ww[1][0] = ww[0][1];
+        ww[2][0] = ww[0][2];
+        ww[2][1] = ww[1][2];
+    }
+    for k in 0..3 {
+        let wv = cross([c[(0, k)], c[(1, k)], c[(2, k)]]);
+        for r in 0..3 {
+            b[(r, k)] += ww[k][r];
+            b[(r, k + 3)] += wv[r];
+            b[(r + 3, k)] += cp[r][k];
+            b[(r + 3, k + 3)] += c[(r, k)];
+        }
+    }
 }
 
 #[cfg(test)]
@@ -527,6 +559,34 @@ mod tests {
         // Joint limits with damping give C = c w_a (W⁻¹)_a, not symmetric; friction models
         // can make a contact's C unsymmetric too.
         implicit_fixed_point(23, true);
+    }
+
+    /// The closed form of B = Gᵀ C G equals the product, G = [-[p×], 1], for symmetric and
+    /// unsymmetric C, is exactly symmetric for a symmetric C, and adds onto what is there.
+    #[test]
+    fn point_damping_is_g_transpose_c_g() {
+        let mut r = Lcg(71);
+        for trial in 0..50 {
+            let p = Vector3::new(r.next(), r.next(), r.next()) * 2.0;
+            let a = Matrix3::from_fn(|_, _| r.next()) * 1000.0;
+            let c = if trial % 2 == 0 { a * a.transpose() } else { a };
+            let mut g = SMatrix::<f64, 3, 6>::zeros();
+            g.fixed_view_mut::<3, 3>(0, 0)
+                .copy_from(&(-p.cross_matrix()));
+            g.fixed_view_mut::<3, 3>(0, 3)
+                .copy_from(&Matrix3::identity());
+            let want = g.transpose() * c * g;
+            let got = point_damping(&p, &c);
+            let scale = want.amax();
+            assert!((got - want).amax() <= 1e-14 * scale, "trial {trial}");
+            if trial % 2 == 0 {
+                assert_eq!(got, got.transpose(), "trial {trial}");
+            }
+            let start = Matrix6::from_fn(|_, _| r.next());
+            let mut b = start;
+            add_point_damping(&mut b, &p, &c);
+            assert_eq!(b, start + got);
+        }
     }
 
     /// The implicit step's a is the fixed point of the explicit dynamics with the damping

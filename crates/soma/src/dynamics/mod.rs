@@ -35,7 +35,7 @@ mod workspace;
 pub use aba::forward_dynamics_aba;
 pub use crba::{forward_dynamics_crba, mass_matrix_crba, nonlinear_effects};
 pub use energy::{energy, power, Energy, Power};
-pub(crate) use hybrid::hybrid_dynamics_aba_unchecked;
+pub(crate) use hybrid::{add_point_damping, hybrid_dynamics_aba_unchecked};
 pub use hybrid::{hybrid_dynamics_aba, point_damping, ImplicitDamping};
 pub use kane::{kane, point_partial_velocity, KaneEquations};
 pub use passive::{

@@ -261,7 +261,7 @@ pub(crate) fn tau_at(tau: &[f64], l: usize) -> f64 {
 /// Iᴬ = I (+ h B, the damping of the body's external forces in an implicit step) and
 /// pᴬ = v ×f I v - f_ext (+ h B a_g, with a_g the gravitational acceleration) of each body
 /// (Featherstone 2008, Section 7.3, the first pass of Table 7.1). `body_damping`: B for each body,
-/// or empty.
+/// or empty. `a_g` is a pure translation ([0; g]): its angular part is not read.
 pub(crate) fn init_articulated(
     ws: &mut Workspace,
     body_damping: &[Matrix6<f64>],
@@ -269,12 +269,20 @@ pub(crate) fn init_articulated(
     a_g: &Vector6<f64>,
 ) {
     for i in 0..ws.I.len() {
-        let hv = ws.I[i] * ws.v[i];
-        ws.pA[i] = spatial::cross_force(&ws.v[i], &hv) - ws.f_ext[i];
-        ws.IA[i] = ws.I[i].matrix();
+        let inertia = ws.I[i];
+        let v = ws.v[i];
+        ws.pA[i] = spatial::cross_force(&v, &(inertia * v)) - ws.f_ext[i];
+        inertia.write_matrix(&mut ws.IA[i]);
         if let Some(b) = body_damping.get(i) {
-            ws.IA[i] += b * h;
-            ws.pA[i] += b * a_g * h;
+            let ia = &mut ws.IA[i];
+            for (x, y) in ia.as_mut_slice().iter_mut().zip(b.as_slice()) {
+                *x += y * h;
+            }
+            // a_g = [0; g]: only B's right half.
+            let pa = &mut ws.pA[i];
+            for r in 0..6 {
+                pa[r] += (b[(r, 3)] * a_g[3] + b[(r, 4)] * a_g[4] + b[(r, 5)] * a_g[5]) * h;
+            }
         }
     }
 }
@@ -386,7 +394,9 @@ pub(crate) fn articulate_joint(
 ) -> Result<(), DynamicsError> {
     let p = ws.p_O1Ok_0[i];
     let s_0j = ws.kin.S_0K[j];
-    let ia = &ws.IA[i];
+    // j < i (a lower body has the smaller index): Iᴬ_i read, Iᴬ_j written, in place.
+    let (lower, upper) = ws.IA.split_at_mut(i);
+    let ia = &upper[0];
     let symmetric = is_symmetric(ia) && damping.as_ref().is_none_or(is_symmetric);
     let u_mat = motion_columns(ia, &p);
     let mut d = rotational_inertia(&u_mat, &p);
@@ -402,21 +412,42 @@ pub(crate) fn articulate_joint(
     }
     let dinv = inverse_checked(&d).ok_or(DynamicsError::Singular { body: i + 1 })?;
     let u = s_0j * tau - moment_about(&p, &ws.pA[i]);
-    let ud = u_mat * dinv;
-    let (ia, ut) = if symmetric {
-        let mut out = ia - ud * u_mat.transpose();
-        mirror_lower(&mut out);
-        (out, u_mat)
-    } else {
-        let ut = force_rows(ia, &p);
-        (ia - ud * ut.transpose(), ut)
-    };
-    let pa: Vector6<f64> = ws.pA[i] + ia * ws.c[i] + ud * u;
+    let ut = if symmetric { u_mat } else { force_rows(ia, &p) };
+    // U D⁻¹, 6x3.
+    let mut ud = [[0.0; 3]; 6];
+    for (r, row) in ud.iter_mut().enumerate() {
+        for (m, x) in row.iter_mut().enumerate() {
+            *x = u_mat[(r, 0)] * dinv[(0, m)]
+                + u_mat[(r, 1)] * dinv[(1, m)]
+                + u_mat[(r, 2)] * dinv[(2, m)];
+        }
+    }
+    // Iᵃ = Iᴬ - U D⁻¹ Ũᵀ, added to the lower body's entry by entry (the lower triangle, and
+    // its mirror image, when symmetric).
+    let ia_j = &mut lower[j];
+    for c in 0..6 {
+        let r0 = if symmetric { c } else { 0 };
+        for r in r0..6 {
+            let x = ia[(r, c)]
+                - (ud[r][0] * ut[(c, 0)] + ud[r][1] * ut[(c, 1)] + ud[r][2] * ut[(c, 2)]);
+            ia_j[(r, c)] += x;
+            if symmetric && r != c {
+                ia_j[(c, r)] += x;
+            }
+        }
+    }
+    // pᵃ = pᴬ + Iᵃ c + U D⁻¹ u = pᴬ + Iᴬ c + U D⁻¹ (u - Ũᵀ c).
+    let c_i = ws.c[i];
+    let w = u - ut.tr_mul(&c_i);
+    let ia_c = ia * c_i;
+    let mut pa = ws.pA[i] + ia_c;
+    for (r, row) in ud.iter().enumerate() {
+        pa[r] += row[0] * w[0] + row[1] * w[1] + row[2] * w[2];
+    }
+    ws.pA[j] += pa;
     ws.U[i] = ut;
     ws.Dinv[i] = dinv;
     ws.u[i] = u;
-    ws.IA[j] += ia;
-    ws.pA[j] += pa;
     Ok(())
 }
 

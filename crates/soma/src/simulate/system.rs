@@ -21,7 +21,7 @@ use super::contact::{ground_contact, ground_force, ContactSphere, Ground};
 use super::functions::TimeFunction;
 use super::record::{ContactSample, EnergySample};
 use crate::dynamics::{
-    hybrid_dynamics_aba_unchecked, mass_matrix_crba, passive, point_damping, DynamicsError,
+    add_point_damping, hybrid_dynamics_aba_unchecked, mass_matrix_crba, passive, DynamicsError,
     ExternalLoad, Forces, ImplicitDamping, JointProperties, LimitArcs, LoadFrame, Workspace,
 };
 use crate::kinematics::{momenta, update_positions, update_velocities, Configuration};
@@ -450,7 +450,11 @@ impl<'a> System<'a> {
                 let g = ground_contact(&self.setup.ground, &p, &v);
                 if g.depth > 0.0 {
                     let p_o1p = p - kin.p_OOk_0[0];
-                    self.body_damping[i] += point_damping(&p_o1p, &(g.damping + g.stiffness * h));
+                    add_point_damping(
+                        &mut self.body_damping[i],
+                        &p_o1p,
+                        &(g.damping + g.stiffness * h),
+                    );
                 }
                 (g.force, g.depth, g.force - g.stiffness * v * h)
             } else {
