@@ -287,21 +287,6 @@ pub(crate) fn init_articulated(
     }
 }
 
-/// U = Iᴬ S' for the motion subspace S' = [1; [p×]] (rotations about the point `p`, from O1,
-/// R components) and a spatial inertia `ia` (R, about O1), by cross products with p instead
-/// of a 6x6 product: row r of Iᴬ [0; [p×]] is (row r of Iᴬ's right half) × p.
-#[inline]
-fn motion_columns(ia: &Matrix6<f64>, p: &Vector3<f64>) -> Matrix6x3 {
-    let mut u = Matrix6x3::zeros();
-    for r in 0..6 {
-        let x = Vector3::new(ia[(r, 3)], ia[(r, 4)], ia[(r, 5)]).cross(p);
-        for m in 0..3 {
-            u[(r, m)] = ia[(r, m)] + x[m];
-        }
-    }
-    u
-}
-
 /// Ũ = Iᴬᵀ S' = (S'ᵀ Iᴬ)ᵀ for S' = [1; [p×]]: row r is column r of Iᴬ's upper half minus p ×
 /// its lower half (the moment about p of column r). Ũ = U when Iᴬ is symmetric.
 #[inline]
@@ -316,19 +301,6 @@ fn force_rows(ia: &Matrix6<f64>, p: &Vector3<f64>) -> Matrix6x3 {
         }
     }
     ut
-}
-
-/// D = S'ᵀ U for S' = [1; [p×]] and U = Iᴬ S': the rotational articulated inertia about p
-/// (kg m^2, R components).
-#[inline]
-fn rotational_inertia(u: &Matrix6x3, p: &Vector3<f64>) -> Matrix3<f64> {
-    let mut d = Matrix3::zeros();
-    for n in 0..3 {
-        let c = u.column(n);
-        let col = Vector3::new(c[0], c[1], c[2]) - p.cross(&Vector3::new(c[3], c[4], c[5]));
-        d.set_column(n, &col);
-    }
-    d
 }
 
 /// Whether a square matrix equals its transpose exactly.
@@ -385,6 +357,8 @@ pub(crate) fn inverse_checked(d: &Matrix3<f64>) -> Option<Matrix3<f64>> {
 /// Iᴬ is symmetric (then Ũ = U, not computed, and D and Iᵃ get their upper triangles from
 /// the lower ones so that they stay exactly symmetric) unless an implicit damping matrix is
 /// not: those make D, and then Iᴬ below, unsymmetric, and Ũ is computed.
+// The column loops index several arrays by row at once: ranges read better than zips.
+#[allow(clippy::needless_range_loop)]
 pub(crate) fn articulate_joint(
     ws: &mut Workspace,
     i: usize,
@@ -398,8 +372,24 @@ pub(crate) fn articulate_joint(
     let (lower, upper) = ws.IA.split_at_mut(i);
     let ia = &upper[0];
     let symmetric = is_symmetric(ia) && damping.as_ref().is_none_or(is_symmetric);
-    let u_mat = motion_columns(ia, &p);
-    let mut d = rotational_inertia(&u_mat, &p);
+    // Iᴬ by columns (nalgebra stores a Matrix6 column by column); the column operations
+    // below are on 6-vectors, which the compiler keeps in vector registers.
+    let a: [[f64; 6]; 6] = ia.data.0;
+    // U = Iᴬ S' = Iᴬ [1; [p×]]: column m is Iᴬ's column m plus the m-th component of (row
+    // of Iᴬ's right half) × p.
+    let mut um = [[0.0; 6]; 3];
+    for r in 0..6 {
+        um[0][r] = a[0][r] + a[4][r] * p.z - a[5][r] * p.y;
+        um[1][r] = a[1][r] + a[5][r] * p.x - a[3][r] * p.z;
+        um[2][r] = a[2][r] + a[3][r] * p.y - a[4][r] * p.x;
+    }
+    // D = S'ᵀ U: the top of each column of U minus p × its bottom.
+    let mut d = Matrix3::zeros();
+    for (n, col) in um.iter().enumerate() {
+        let b = Vector3::new(col[3], col[4], col[5]);
+        let top = Vector3::new(col[0], col[1], col[2]) - p.cross(&b);
+        d.set_column(n, &top);
+    }
     if let Some(c) = damping {
         d += if symmetric {
             rotate_symmetric(&s_0j, &c)
@@ -412,39 +402,59 @@ pub(crate) fn articulate_joint(
     }
     let dinv = inverse_checked(&d).ok_or(DynamicsError::Singular { body: i + 1 })?;
     let u = s_0j * tau - moment_about(&p, &ws.pA[i]);
-    let ut = if symmetric { u_mat } else { force_rows(ia, &p) };
-    // U D⁻¹, 6x3.
-    let mut ud = [[0.0; 3]; 6];
-    for (r, row) in ud.iter_mut().enumerate() {
-        for (m, x) in row.iter_mut().enumerate() {
-            *x = u_mat[(r, 0)] * dinv[(0, m)]
-                + u_mat[(r, 1)] * dinv[(1, m)]
-                + u_mat[(r, 2)] * dinv[(2, m)];
+    let ut = if symmetric {
+        Matrix6x3::from_data(nalgebra::ArrayStorage(um))
+    } else {
+        force_rows(ia, &p)
+    };
+    // U D⁻¹ by columns.
+    let mut ud = [[0.0; 6]; 3];
+    for (m, col) in ud.iter_mut().enumerate() {
+        for r in 0..6 {
+            col[r] = um[0][r] * dinv[(0, m)] + um[1][r] * dinv[(1, m)] + um[2][r] * dinv[(2, m)];
         }
     }
-    // Iᵃ = Iᴬ - U D⁻¹ Ũᵀ, added to the lower body's entry by entry (the lower triangle, and
-    // its mirror image, when symmetric).
-    let ia_j = &mut lower[j];
-    for c in 0..6 {
-        let r0 = if symmetric { c } else { 0 };
-        for r in r0..6 {
-            let x = ia[(r, c)]
-                - (ud[r][0] * ut[(c, 0)] + ud[r][1] * ut[(c, 1)] + ud[r][2] * ut[(c, 2)]);
-            ia_j[(r, c)] += x;
-            if symmetric && r != c {
-                ia_j[(c, r)] += x;
+    // Iᵃ = Iᴬ - U D⁻¹ Ũᵀ by columns (the upper triangle from the lower one when symmetric),
+    // added to the lower body's.
+    let mut out = [[0.0; 6]; 6];
+    for (c, col) in out.iter_mut().enumerate() {
+        let (x0, x1, x2) = (ut[(c, 0)], ut[(c, 1)], ut[(c, 2)]);
+        for r in 0..6 {
+            col[r] = a[c][r] - (ud[0][r] * x0 + ud[1][r] * x1 + ud[2][r] * x2);
+        }
+    }
+    if symmetric {
+        for c in 1..6 {
+            for r in 0..c {
+                out[c][r] = out[r][c];
             }
+        }
+    }
+    let ia_j = &mut lower[j].data.0;
+    for (dst, src) in ia_j.iter_mut().zip(out.iter()) {
+        for r in 0..6 {
+            dst[r] += src[r];
         }
     }
     // pᵃ = pᴬ + Iᵃ c + U D⁻¹ u = pᴬ + Iᴬ c + U D⁻¹ (u - Ũᵀ c).
     let c_i = ws.c[i];
     let w = u - ut.tr_mul(&c_i);
-    let ia_c = ia * c_i;
-    let mut pa = ws.pA[i] + ia_c;
-    for (r, row) in ud.iter().enumerate() {
-        pa[r] += row[0] * w[0] + row[1] * w[1] + row[2] * w[2];
+    let mut pa = [0.0; 6];
+    for r in 0..6 {
+        pa[r] = ws.pA[i][r]
+            + a[0][r] * c_i[0]
+            + a[1][r] * c_i[1]
+            + a[2][r] * c_i[2]
+            + a[3][r] * c_i[3]
+            + a[4][r] * c_i[4]
+            + a[5][r] * c_i[5]
+            + ud[0][r] * w[0]
+            + ud[1][r] * w[1]
+            + ud[2][r] * w[2];
     }
-    ws.pA[j] += pa;
+    for r in 0..6 {
+        ws.pA[j][r] += pa[r];
+    }
     ws.U[i] = ut;
     ws.Dinv[i] = dinv;
     ws.u[i] = u;
