@@ -1066,6 +1066,11 @@ impl OutputFolder {
 impl Recorder for OutputFolder {
     type Error = OutputError;
 
+    /// The results files hold no ẏ.
+    fn accelerations(&self) -> bool {
+        false
+    }
+
     /// Write one sample's rows. A sample that does not fit the model (wrong lengths) or the
     /// first sample (other contacts) is refused with nothing written. After a failed write the
     /// folder is broken: later samples are refused and `finish` keeps the `.partial` files.

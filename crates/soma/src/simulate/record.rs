@@ -42,7 +42,8 @@ pub struct Sample<'a> {
     pub q: &'a [f64],
     /// Generalized speeds y (3N+3, Huston Table 11.5).
     pub y: &'a [f64],
-    /// Speed rates ẏ (3N+3).
+    /// Speed rates ẏ (3N+3), explicit (the dynamics at this state); empty when the recorder
+    /// does not ask for them ([`Recorder::accelerations`]) and nothing is driven.
     pub ydot: &'a [f64],
     /// Total joint moments applied at each joint (3N+3, in each lower body's frame, N m;
     /// entries 0..6 the root's force and moment): drivers + passive + given moments.
@@ -70,6 +71,11 @@ pub trait Recorder {
     type Error;
     /// One output time.
     fn record(&mut self, sample: &Sample) -> Result<(), Self::Error>;
+    /// Whether the samples must carry the speed rates ẏ: without them, and with nothing
+    /// driven, a sample costs no articulated-body pass.
+    fn accelerations(&self) -> bool {
+        true
+    }
 }
 
 /// Keeps every sample in memory (for tests and small runs).
@@ -101,6 +107,10 @@ pub struct Memory {
 
 impl Recorder for Memory {
     type Error = std::convert::Infallible;
+    /// Memory keeps no ẏ.
+    fn accelerations(&self) -> bool {
+        false
+    }
     fn record(&mut self, s: &Sample) -> Result<(), Self::Error> {
         self.t.push(s.t);
         self.q.push(s.q.to_vec());

@@ -172,9 +172,10 @@ fn record<R: Recorder>(
     singular: &mut Vec<usize>,
     rec: &mut R,
 ) -> Result<Result<(), SimError>, R::Error> {
-    if let Err(e) = sys.rhs(t, x, dx) {
-        return Ok(Err(e));
-    }
+    let with_ydot = match sys.observe(t, x, rec.accelerations(), dx) {
+        Ok(w) => w,
+        Err(e) => return Ok(Err(e)),
+    };
     let n = sys.model.len();
     q[0..3].copy_from_slice(&x[0..3]);
     singular.clear();
@@ -198,7 +199,7 @@ fn record<R: Recorder>(
         t,
         q,
         y: &sys.y,
-        ydot: &sys.ydot,
+        ydot: if with_ydot { &sys.ydot } else { &[] },
         joint_moments: &joint_moments,
         driver_moments: &sys.driver_moments,
         contacts: &sys.contacts,

@@ -325,7 +325,24 @@ impl<'a> System<'a> {
     /// Evaluate ẋ = F(t, x) into `dx`; afterwards `self` holds the kinematics, forces, ẏ and
     /// driver moments of (t, x). Allocates nothing.
     pub fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), SimError> {
-        self.eval(t, x, None, dx)
+        self.eval(t, x, None, true, dx)
+    }
+
+    /// What a sample reports at (t, x): the passive and driver moments, the contacts and, when
+    /// `accelerations` is set or a driver acts (its moments come out of the dynamics), the
+    /// explicit speed rates ẏ. Returns whether ẏ (`self.ydot`, and the ẏ part of `dx`) was
+    /// computed; without it the articulated-body pass, most of an evaluation's cost, is skipped
+    /// (the moments and contacts of a sample do not depend on it when nothing is driven).
+    pub(crate) fn observe(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        accelerations: bool,
+        dx: &mut [f64],
+    ) -> Result<bool, SimError> {
+        let dynamics = accelerations || !self.setup.drivers.is_empty();
+        self.eval(t, x, None, dynamics, dx)?;
+        Ok(dynamics)
     }
 
     /// Like [`System::rhs`], but the ẏ part of `dx` is the acceleration a of a linearly
@@ -342,7 +359,7 @@ impl<'a> System<'a> {
         h: f64,
         dx: &mut [f64],
     ) -> Result<(), SimError> {
-        self.eval(t, x, Some(h), dx)
+        self.eval(t, x, Some(h), true, dx)
     }
 
     fn eval(
@@ -350,6 +367,7 @@ impl<'a> System<'a> {
         t: f64,
         x: &[f64],
         implicit: Option<f64>,
+        dynamics: bool,
         dx: &mut [f64],
     ) -> Result<(), SimError> {
         if x.iter().any(|v| !v.is_finite()) {
@@ -481,7 +499,7 @@ impl<'a> System<'a> {
             external: &self.loads,
         };
         let at = |source| SimError::Dynamics { t, source };
-        {
+        if dynamics {
             // Forward dynamics, or mixed forward and inverse dynamics with drivers, in one
             // O(N) pass (hybrid articulated body algorithm): the free speeds' accelerations,
             // and the generalized forces the driven joints take; the drivers supply those

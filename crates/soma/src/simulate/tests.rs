@@ -561,3 +561,69 @@ fn free_fall_far_from_the_origin_steps_like_zero_gravity() {
         steps[0]
     );
 }
+
+/// A recorder that asks for ẏ gets it at every sample, with the same moments and contacts as
+/// one that does not (which, with nothing driven, gets an empty ẏ and skips the dynamics).
+#[test]
+fn samples_carry_accelerations_only_when_asked() {
+    struct WithYdot(Memory, Vec<Vec<f64>>);
+    impl Recorder for WithYdot {
+        type Error = std::convert::Infallible;
+        fn record(&mut self, s: &Sample) -> Result<(), Self::Error> {
+            self.1.push(s.ydot.to_vec());
+            self.0.record(s)
+        }
+    }
+    struct Lengths(Memory, Vec<usize>);
+    impl Recorder for Lengths {
+        type Error = std::convert::Infallible;
+        fn record(&mut self, s: &Sample) -> Result<(), Self::Error> {
+            self.1.push(s.ydot.len());
+            self.0.record(s)
+        }
+        fn accelerations(&self) -> bool {
+            false
+        }
+    }
+    let m = male();
+    let mut s = setup(&m);
+    s.contacts = default_spheres(&m);
+    let mut q = vec![0.0; 54];
+    q[2] = 0.2;
+    q[4] = -std::f64::consts::FRAC_PI_2 + 1e-3;
+    let cfg = Configuration::from_coordinates(&m, &q).unwrap();
+    let settings = RunSettings {
+        duration: 0.1,
+        output_rate: 100.0,
+        method: Method::SemiImplicitEuler { step: 1e-3 },
+        zero_initial_momentum: false,
+    };
+    let stop = AtomicBool::new(false);
+    let y = vec![0.0; 54];
+    let mut with = WithYdot(Memory::default(), vec![]);
+    run(&m, &s, &cfg, &y, &settings, &mut with, &stop, &mut |_| {}).unwrap();
+    let mut without = Lengths(Memory::default(), vec![]);
+    run(
+        &m,
+        &s,
+        &cfg,
+        &y,
+        &settings,
+        &mut without,
+        &stop,
+        &mut |_| {},
+    )
+    .unwrap();
+    assert_eq!(with.1.len(), 11);
+    assert!(with
+        .1
+        .iter()
+        .all(|a| a.len() == 54 && a.iter().all(|x| x.is_finite())));
+    // Falling at first: ẏ carries gravity.
+    assert!((with.1[0][2] + 9.80665).abs() < 1e-9, "{}", with.1[0][2]);
+    assert!(without.1.iter().all(|&l| l == 0));
+    assert_eq!(with.0.joint_moments, without.0.joint_moments);
+    assert_eq!(with.0.contacts, without.0.contacts);
+    assert_eq!(with.0.energy, without.0.energy);
+    assert!(with.0.contacts.iter().flatten().any(|c| c.depth > 0.0));
+}
