@@ -351,7 +351,8 @@ impl<'a> System<'a> {
     /// stiffness (springs, limits, the contacts' normal stiffness), are taken at the end of the
     /// step, linearized ([`crate::dynamics::hybrid_dynamics_aba`] with [`ImplicitDamping`]
     /// holding C + h K).
-    /// The q part of `dx` is the rate at the start. Allocates nothing.
+    /// Only the ẏ part of `dx` is written (the step turns the orientations itself from the
+    /// speeds at its end). Allocates nothing.
     pub fn rhs_implicit(
         &mut self,
         t: f64,
@@ -531,7 +532,16 @@ impl<'a> System<'a> {
                 };
             }
         }
-        // ẋ.
+        // ẋ: the implicit step turns the orientations itself and reads only ẏ.
+        let yo = 3 + 4 * n;
+        dx[yo..].copy_from_slice(&self.ydot);
+        if implicit.is_some() {
+            return if dx[yo..].iter().all(|v| v.is_finite()) {
+                Ok(())
+            } else {
+                Err(SimError::Diverged { t })
+            };
+        }
         dx[0..3].copy_from_slice(&self.y[0..3]);
         for i in 0..n {
             let q = quat_at(x, i);
@@ -547,7 +557,6 @@ impl<'a> System<'a> {
             dx[o + 2] = dv.y;
             dx[o + 3] = dv.z;
         }
-        dx[3 + 4 * n..].copy_from_slice(&self.ydot);
         if dx.iter().any(|v| !v.is_finite()) {
             return Err(SimError::Diverged { t });
         }
