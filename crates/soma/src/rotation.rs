@@ -642,9 +642,22 @@ enum FreeAngle {
 /// unit quaternion), without checking it: those of [`angles_from_matrix_lenient`] with
 /// `Convention::BodyFixed` (the first angle zero within [`SINGULARITY_TOLERANCE`] of the
 /// singularity), in the sequence's order, and the margin (|cos| of the middle angle for
-/// Tait-Bryan sequences). For hot loops; anything else should use the checked functions.
+/// Tait-Bryan sequences). For tests of hot loops; anything else should use the checked
+/// functions.
+#[cfg(test)]
 pub(crate) fn body_fixed_angles_unchecked(sequence: Sequence, s: &Matrix3<f64>) -> ([f64; 3], f64) {
     decompose_body_fixed(sequence, s, SINGULARITY_TOLERANCE, FreeAngle::First)
+}
+
+/// [`body_fixed_angles_unchecked`] of a Tait-Bryan `sequence`, computing only the angles that
+/// `need` names (the others are 0; the margin always): the same operations, so the same
+/// numbers, without the arc tangents of angles nobody looks at.
+pub(crate) fn tait_bryan_angles_unchecked(
+    sequence: Sequence,
+    s: &Matrix3<f64>,
+    need: [bool; 3],
+) -> ([f64; 3], f64) {
+    tait_bryan(sequence, s, SINGULARITY_TOLERANCE, FreeAngle::First, need)
 }
 
 /// Decomposes a rotation matrix `m = R_a1(t1) R_a2(t2) R_a3(t3)` (body-fixed `sequence`).
@@ -662,40 +675,60 @@ fn decompose_body_fixed(
     tolerance: f64,
     free: FreeAngle,
 ) -> ([f64; 3], f64) {
+    if sequence.is_tait_bryan() {
+        return tait_bryan(sequence, m, tolerance, free, [true; 3]);
+    }
     let [first, second, _] = sequence.axes();
     let i = first.index();
     let j = second.index();
     let k = 3 - i - j;
     let e = if (i + 1) % 3 == j { 1.0 } else { -1.0 };
     let r = |row: usize, col: usize| m[(row, col)];
-
-    if sequence.is_tait_bryan() {
-        // Row i is [c2 c3, -e c2 s3, e s2] in columns (i, j, k).
-        let cos_middle = r(i, i).hypot(r(i, j));
-        let t2 = (e * r(i, k)).atan2(cos_middle);
-        let (t1, t3) = if cos_middle >= tolerance {
-            ((-e * r(j, k)).atan2(r(k, k)), (-e * r(i, j)).atan2(r(i, i)))
-        } else {
-            match free {
-                FreeAngle::First => (0.0, (e * r(j, i)).atan2(r(j, j))),
-                FreeAngle::Third => ((e * r(k, j)).atan2(r(j, j)), 0.0),
-            }
-        };
-        ([t1, t2, t3], cos_middle)
+    // Row i is [c2, s2 s3, e s2 c3] in columns (i, j, k).
+    let sin_middle = r(i, j).hypot(r(i, k));
+    let t2 = sin_middle.atan2(r(i, i));
+    let (t1, t3) = if sin_middle >= tolerance {
+        (r(j, i).atan2(-e * r(k, i)), r(i, j).atan2(e * r(i, k)))
     } else {
-        // Row i is [c2, s2 s3, e s2 c3] in columns (i, j, k).
-        let sin_middle = r(i, j).hypot(r(i, k));
-        let t2 = sin_middle.atan2(r(i, i));
-        let (t1, t3) = if sin_middle >= tolerance {
-            (r(j, i).atan2(-e * r(k, i)), r(i, j).atan2(e * r(i, k)))
-        } else {
-            match free {
-                FreeAngle::First => (0.0, (-e * r(j, k)).atan2(r(j, j))),
-                FreeAngle::Third => ((e * r(k, j)).atan2(r(j, j)), 0.0),
-            }
-        };
-        ([t1, t2, t3], sin_middle)
-    }
+        match free {
+            FreeAngle::First => (0.0, (-e * r(j, k)).atan2(r(j, j))),
+            FreeAngle::Third => ((e * r(k, j)).atan2(r(j, j)), 0.0),
+        }
+    };
+    ([t1, t2, t3], sin_middle)
+}
+
+/// The Tait-Bryan case of [`decompose_body_fixed`], computing only the angles that `need`
+/// names (the others 0).
+fn tait_bryan(
+    sequence: Sequence,
+    m: &Matrix3<f64>,
+    tolerance: f64,
+    free: FreeAngle,
+    need: [bool; 3],
+) -> ([f64; 3], f64) {
+    let [first, second, _] = sequence.axes();
+    let i = first.index();
+    let j = second.index();
+    let k = 3 - i - j;
+    let e = if (i + 1) % 3 == j { 1.0 } else { -1.0 };
+    let r = |row: usize, col: usize| m[(row, col)];
+    let angle = |a: usize, y: f64, x: f64| if need[a] { y.atan2(x) } else { 0.0 };
+    // Row i is [c2 c3, -e c2 s3, e s2] in columns (i, j, k).
+    let cos_middle = r(i, i).hypot(r(i, j));
+    let t2 = angle(1, e * r(i, k), cos_middle);
+    let (t1, t3) = if cos_middle >= tolerance {
+        (
+            angle(0, -e * r(j, k), r(k, k)),
+            angle(2, -e * r(i, j), r(i, i)),
+        )
+    } else {
+        match free {
+            FreeAngle::First => (0.0, angle(2, e * r(j, i), r(j, j))),
+            FreeAngle::Third => (angle(0, e * r(k, j), r(j, j)), 0.0),
+        }
+    };
+    ([t1, t2, t3], cos_middle)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1108,6 +1141,47 @@ mod tests {
         let (_, record) =
             angles_from_matrix_lenient(Sequence::XYZ, Convention::BodyFixed, &m).unwrap();
         assert!(record.is_none());
+    }
+
+    #[test]
+    fn some_tait_bryan_angles_are_those_of_the_full_decomposition() {
+        // Each needed angle equals the full decomposition's, bit for bit, the others are 0,
+        // the margin is the same: on random rotations, at the singularity (cos θ2 = 0 and
+        // 1e-12, where the first angle is set to 0) and near it.
+        let sequences = Sequence::ALL.iter().filter(|s| s.is_tait_bryan());
+        for (n, &sequence) in sequences.enumerate() {
+            let [a1, a2, a3] = sequence.axes();
+            let mut u = 0.37 + n as f64;
+            let mut matrices = Vec::new();
+            for trial in 0..200 {
+                u = (u * 7.31).fract();
+                let t2 = match trial % 4 {
+                    0 => FRAC_PI_2,
+                    1 => -FRAC_PI_2 + 1e-12,
+                    _ => middle_angle(sequence, u, 0.0),
+                };
+                matrices.push(
+                    a1.rotation_matrix(6.0 * u - 3.0)
+                        * a2.rotation_matrix(t2)
+                        * a3.rotation_matrix(3.0 - 5.0 * u),
+                );
+            }
+            let mut singular = 0;
+            for m in &matrices {
+                let (full, margin) = body_fixed_angles_unchecked(sequence, m);
+                singular += usize::from(margin < SINGULARITY_TOLERANCE);
+                for bits in 0..8 {
+                    let need = [bits & 1 != 0, bits & 2 != 0, bits & 4 != 0];
+                    let (some, margin_some) = tait_bryan_angles_unchecked(sequence, m, need);
+                    assert_eq!(margin_some.to_bits(), margin.to_bits());
+                    for a in 0..3 {
+                        let expected = if need[a] { full[a] } else { 0.0 };
+                        assert_eq!(some[a].to_bits(), expected.to_bits(), "{sequence} {need:?}");
+                    }
+                }
+            }
+            assert!(singular >= 50, "{sequence}: {singular}");
+        }
     }
 
     // (g) the inverse rate map at cos β = 0.

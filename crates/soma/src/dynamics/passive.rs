@@ -18,7 +18,7 @@
 
 use crate::kinematics::Configuration;
 use crate::model::Model;
-use crate::rotation::{body_fixed_angles_unchecked, Sequence, SINGULARITY_TOLERANCE};
+use crate::rotation::{tait_bryan_angles_unchecked, Sequence, SINGULARITY_TOLERANCE};
 use nalgebra::{Matrix3, Vector3};
 
 /// A range-of-motion limit on the three angles of a joint: α, β, γ the rotations about Bj's
@@ -172,7 +172,7 @@ pub fn add_passive_moments_and_jacobians(
     )
 }
 
-/// A margin for [`LimitArcs::within`]: it answers "within" only that far (in sines, or in
+/// A margin for [`LimitArcs::within_each`]: it answers "within" only that far (in sines, or in
 /// cross products of directions of length cos θ2 ≥ 1.4e-3) from every bound, far beyond the
 /// rounding of the angles' decomposition, so that it never differs from the decomposed angles'
 /// comparison with the limits.
@@ -251,10 +251,10 @@ impl Arc {
     }
 }
 
-/// A joint's range-of-motion limits prepared for a quick test: whether all three angles are
-/// within their limits, read off S_JK's entries without the decomposition's arc tangents.
-/// Made once per simulation ([`LimitArcs::new`]); [`passive`] skips the angles of a joint
-/// whose test passes (its limits then apply no moment).
+/// A joint's range-of-motion limits prepared for a quick test: whether each angle is within
+/// its limits, read off S_JK's entries without the decomposition's arc tangents. Made once
+/// per simulation ([`LimitArcs::new`]); [`passive`] skips the angles that pass (their limits
+/// apply no moment), and a joint's decomposition when all three pass.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct LimitArcs {
     /// (i, j, k): the sequence's axes; e = ±1 its handedness.
@@ -285,24 +285,30 @@ impl LimitArcs {
         }
     }
 
-    /// Whether every angle of the rotation S_JK is certainly within its limits. The
-    /// decomposition's angles are θ1 = atan2(-e S_jk, S_kk), θ2 = atan2(e S_ik, cos θ2),
-    /// θ3 = atan2(-e S_ij, S_ii) (see [`limit_angles`]); near the singularity (|sin θ2| within
-    /// 1e-6 of 1) this answers no.
-    pub(crate) fn within(&self, s: &Matrix3<f64>) -> bool {
+    /// For each angle of the rotation S_JK (in the sequence's order), whether it is certainly
+    /// within its limits. The decomposition's angles are θ1 = atan2(-e S_jk, S_kk),
+    /// θ2 = atan2(e S_ik, cos θ2), θ3 = atan2(-e S_ij, S_ii) (see [`limit_angles`]): an outer
+    /// angle's direction is read off S_JK times cos θ2 > 0. Near the singularity (|sin θ2|
+    /// within 1e-6 of 1) all three answer no.
+    pub(crate) fn within_each(&self, s: &Matrix3<f64>) -> [bool; 3] {
         let [i, j, k] = self.axes;
         let e = self.e;
         let s2 = e * s[(i, k)];
-        s2.abs() < 1.0 - 1e-6
-            && self.arcs[1].within(0.0, s2)
-            && self.arcs[0].within(s[(k, k)], -e * s[(j, k)])
-            && self.arcs[2].within(s[(i, i)], -e * s[(i, j)])
+        let regular = s2.abs() < 1.0 - 1e-6;
+        if !regular {
+            return [false; 3];
+        }
+        [
+            self.arcs[0].within(s[(k, k)], -e * s[(j, k)]),
+            self.arcs[1].within(0.0, s2),
+            self.arcs[2].within(s[(i, i)], -e * s[(i, j)]),
+        ]
     }
 }
 
-/// The angles of S_JK in the Tait-Bryan `sequence` (in its order), W (its columns the axes of
-/// the three rotations in Bj's frame: ω̂ = W θ̇) and W⁻¹ (zero within 1e-6 of the
-/// singularity, where W cannot be inverted).
+/// The angles of S_JK in the Tait-Bryan `sequence` (in its order; only those that `need`
+/// names, the others 0), W (its columns the axes of the three rotations in Bj's frame:
+/// ω̂ = W θ̇) and W⁻¹ (zero within 1e-6 of the singularity, where W cannot be inverted).
 ///
 /// With (i, j, k) the sequence's axes and e = +1 when they are a cyclic order of (X, Y, Z),
 /// -1 otherwise, the rotations' axes are e_i, R_i(θ1) e_j = c1 e_j + e s1 e_k and
@@ -310,8 +316,12 @@ impl LimitArcs {
 /// Huston's (11.7) for (α, β) = (e θ1, e θ2), and its sines and cosines are read off S's
 /// entries as the decomposition has them: e s1 = -S_jk / c2, c1 = S_kk / c2, e s2 = S_ik,
 /// c2 = hypot(S_ii, S_ij) (θ1 = 0 at the singularity).
-fn limit_angles(sequence: Sequence, s: &Matrix3<f64>) -> ([f64; 3], Matrix3<f64>, Matrix3<f64>) {
-    let (theta, cb) = body_fixed_angles_unchecked(sequence, s);
+fn limit_angles(
+    sequence: Sequence,
+    s: &Matrix3<f64>,
+    need: [bool; 3],
+) -> ([f64; 3], Matrix3<f64>, Matrix3<f64>) {
+    let (theta, cb) = tait_bryan_angles_unchecked(sequence, s, need);
     let [a1, a2, a3] = sequence.axes();
     let ax = [a1.index(), a2.index(), a3.index()];
     let (i, j, k) = (ax[0], ax[1], ax[2]);
@@ -347,8 +357,10 @@ fn limit_angles(sequence: Sequence, s: &Matrix3<f64>) -> ([f64; 3], Matrix3<f64>
 }
 
 /// The passive moments into `tau`, and C_k and K_k into `damping` and `stiffness` when given
-/// (see [`add_passive_moments_and_jacobians`]; zero for joints without properties). `arcs[k-1]` (optional), made by [`LimitArcs::new`] from body k's limits, lets
-/// a joint whose angles are all well within their limits skip the angles' decomposition.
+/// (see [`add_passive_moments_and_jacobians`]; zero for joints without properties).
+/// `arcs[k-1]` (optional), made by [`LimitArcs::new`] from body k's limits, lets the angles
+/// well within their limits skip their arc tangents (and a joint whose angles all are, the
+/// decomposition).
 /// Returns the springs' potential energy, J. Allocates nothing.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn passive(
@@ -410,18 +422,19 @@ pub(crate) fn passive(
                 c += Matrix3::identity() * (p.friction / ws);
             }
         }
-        let within = || {
-            arcs.and_then(|a| a.get(i))
-                .and_then(|a| a.as_ref())
-                .is_some_and(|a| a.within(&s_jk))
-        };
-        if let Some(l) = p.limits.as_ref().filter(|_| !within()) {
+        // The angles not certainly within their limits (all without the quick test); an
+        // angle within applies nothing.
+        let need = arcs
+            .and_then(|a| a.get(i))
+            .and_then(|a| a.as_ref())
+            .map_or([true; 3], |a| a.within_each(&s_jk).map(|w| !w));
+        if let Some(l) = p.limits.as_ref().filter(|_| need.contains(&true)) {
             // S_JK comes from a configuration, whose matrices are rotations.
-            let (theta, wm, winv) = limit_angles(l.sequence, &s_jk);
+            let (theta, wm, winv) = limit_angles(l.sequence, &s_jk, need);
             if theta.iter().all(|t| t.is_finite()) {
                 let rates = winv * w;
                 let axes = l.sequence.axes();
-                for a in 0..3 {
+                for a in (0..3).filter(|&a| need[a]) {
                     // The a-th angle of the sequence is the rotation about axis x.
                     let x = axes[a].index();
                     let q = if theta[a] > l.upper[x] {
@@ -751,11 +764,12 @@ mod tests {
     fn the_quick_limit_test_changes_nothing() {
         // With and without the prepared arcs, moments, C and K are identical, bit for bit, on
         // random postures and random limits of every sequence (narrow, wide, one-sided, beyond
-        // the angles' domains); and the quick test does answer "within" and "not within".
+        // the angles' domains); and the quick test does answer "within" for all three angles,
+        // for none and for some (then only the others are decomposed).
         use std::f64::consts::PI;
         let m = load_builtin("huston-male-50").unwrap().unwrap();
         let mut r = crate::test_util::Lcg(7);
-        let (mut within, mut not_within) = (0, 0);
+        let (mut within, mut not_within, mut partly) = (0, 0, 0);
         for trial in 0..400 {
             let props: Vec<Option<JointProperties>> = (0..17)
                 .map(|k| {
@@ -809,14 +823,17 @@ mod tests {
             };
             assert_eq!(run(None), run(Some(&arcs)), "trial {trial}");
             for (a, s) in arcs.iter().zip(&cfg.S_JK) {
-                if a.unwrap().within(s) {
-                    within += 1;
-                } else {
-                    not_within += 1;
+                match a.unwrap().within_each(s).iter().filter(|&&w| w).count() {
+                    3 => within += 1,
+                    0 => not_within += 1,
+                    _ => partly += 1,
                 }
             }
         }
-        assert!(within > 500 && not_within > 500, "{within} {not_within}");
+        assert!(
+            within > 1000 && not_within > 200 && partly > 1000,
+            "{within} {not_within} {partly}"
+        );
     }
 
     #[test]

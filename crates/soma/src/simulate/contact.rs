@@ -7,6 +7,7 @@
 //!   (Hunt & Crossley 1975; c in s/m);
 //! - friction F_t = -μ F_n tanh(|v_t| / v_s) v_t / |v_t|, v_t the horizontal velocity of P.
 
+use crate::kinematics::Data;
 use nalgebra::{Matrix3, Vector3};
 
 /// A contact sphere fixed in a body.
@@ -47,6 +48,16 @@ impl Default for Ground {
             slip_speed: 0.05,
         }
     }
+}
+
+/// The contact point P of `sphere` (its lowest point, C - r ẑ, in R, m) and P's velocity
+/// (R, m/s), from the positions and velocities of the bodies in `kin`.
+pub(crate) fn contact_point(kin: &Data, sphere: &ContactSphere) -> (Vector3<f64>, Vector3<f64>) {
+    let i = sphere.body - 1;
+    let center = kin.p_OOk_0[i] + kin.S_0K[i] * sphere.center;
+    let p = center - Vector3::new(0.0, 0.0, sphere.radius);
+    let v = kin.v_OOk_0[i] + kin.w_0K_0[i].cross(&(p - kin.p_OOk_0[i]));
+    (p, v)
 }
 
 /// The force of the ground on a sphere whose lowest point is at `p` moving with `v` (R),

@@ -1091,6 +1091,11 @@ impl Recorder for OutputFolder {
         self.update(s);
         Ok(())
     }
+
+    /// The results files print no speed rates.
+    fn needs_rates(&self) -> bool {
+        false
+    }
 }
 
 /// (E - E0) / max(|E0|, [`DRIFT_FLOOR_J`]); 0 before the first sample.

@@ -42,7 +42,8 @@ pub struct Sample<'a> {
     pub q: &'a [f64],
     /// Generalized speeds y (3N+3, Huston Table 11.5).
     pub y: &'a [f64],
-    /// Speed rates ẏ (3N+3).
+    /// Speed rates ẏ (3N+3) of the explicit equations of motion; empty for a recorder that
+    /// needs none ([`Recorder::needs_rates`] false) in a run without drivers.
     pub ydot: &'a [f64],
     /// Total joint moments applied at each joint (3N+3, in each lower body's frame, N m;
     /// entries 0..6 the root's force and moment): drivers + passive + given moments.
@@ -70,10 +71,17 @@ pub trait Recorder {
     type Error;
     /// One output time.
     fn record(&mut self, sample: &Sample) -> Result<(), Self::Error>;
+    /// Whether the samples must carry the speed rates ẏ ([`Sample::ydot`]). They take an
+    /// evaluation of the equations of motion at each sample; without drivers, every other
+    /// quantity of a sample is the same without it (bit for bit), and cheaper. True unless a
+    /// recorder says otherwise.
+    fn needs_rates(&self) -> bool {
+        true
+    }
 }
 
 /// Keeps every sample in memory (for tests and small runs).
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Memory {
     /// Times.
     pub t: Vec<f64>,
@@ -114,5 +122,9 @@ impl Recorder for Memory {
         self.angular_momentum.push(s.angular_momentum);
         self.singular.push(s.singular.to_vec());
         Ok(())
+    }
+    /// It keeps no rates.
+    fn needs_rates(&self) -> bool {
+        false
     }
 }

@@ -1,13 +1,15 @@
 //! The run loop: integrate from the initial state to the end time, and hand a sample to the
 //! recorder at every output time.
 
+use super::contact::{contact_point, ground_force};
 use super::dop853;
 use super::integrate::{dense, dopri5_attempt, fsal, rk4_step, Attempt, Stages, Tolerances};
 use super::record::{Recorder, Sample};
 use super::semi_implicit::semi_implicit_euler_step;
-use super::system::{state_len, Setup, SimError, System};
-use crate::kinematics::Configuration;
-use crate::model::Model;
+use super::system::{state_len, Setup, SimError, System, MAX_SPEED};
+use crate::dynamics::{passive, LimitArcs};
+use crate::kinematics::{update_positions, update_velocities, Configuration};
+use crate::model::{Model, RootJoint};
 use crate::rotation::{angles_from_matrix_lenient, Convention, Sequence};
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -163,17 +165,85 @@ impl Adaptive {
     }
 }
 
+/// What a sample reports of the explicit evaluation at its state, for a recorder that needs no
+/// speed rates ([`Recorder::needs_rates`]) of a run without drivers (whose moments come from the
+/// dynamics): the configuration, the kinematics, the passive moments and the contacts, as
+/// [`System::rhs`] computes them (the same operations, so the same numbers, bit for bit),
+/// without the articulated-body dynamics. The explicit evaluation's checks of the state come
+/// first: a state that fails them is left to [`System::rhs`], for its error.
+struct Observer {
+    /// Whether samples are taken this way.
+    enabled: bool,
+    /// The joints' limits prepared for the quick within-limits test (as the system has them).
+    arcs: Vec<Option<LimitArcs>>,
+}
+
+impl Observer {
+    fn new<R: Recorder>(sys: &System, rec: &R) -> Observer {
+        let driven = !sys.setup.drivers.is_empty() || sys.model.root() == RootJoint::Pinned;
+        Observer {
+            enabled: !driven && !rec.needs_rates(),
+            arcs: sys
+                .setup
+                .joints
+                .iter()
+                .map(|p| p.and_then(|p| p.limits).map(|l| LimitArcs::new(&l)))
+                .collect(),
+        }
+    }
+
+    /// Whether the sample's quantities were computed into `sys` (false: the state needs
+    /// [`System::rhs`]).
+    fn observe(&self, sys: &mut System, x: &[f64]) -> bool {
+        let n = sys.model.len();
+        let speeds_ok = x[3 + 4 * n..].iter().all(|v| v.abs() <= MAX_SPEED);
+        if !self.enabled || !speeds_ok || x.iter().any(|v| !v.is_finite()) {
+            return false;
+        }
+        sys.unpack(x);
+        update_positions(sys.model, &sys.cfg, &mut sys.ws.kin);
+        update_velocities(sys.model, &sys.y, &mut sys.ws.kin);
+        sys.tau.fill(0.0);
+        sys.elastic = passive(
+            sys.model,
+            &sys.cfg,
+            &sys.y,
+            &sys.setup.joints,
+            Some(&self.arcs),
+            &mut sys.tau,
+            None,
+            None,
+        );
+        sys.driver_moments.fill(0.0);
+        let kin = &sys.ws.kin;
+        for (c, sample) in sys.setup.contacts.iter().zip(sys.contacts.iter_mut()) {
+            let (p, v) = contact_point(kin, c);
+            let (f, depth) = ground_force(&sys.setup.ground, &p, &v);
+            sample.point = p;
+            sample.force = f;
+            sample.depth = depth;
+        }
+        true
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
 fn record<R: Recorder>(
     sys: &mut System,
+    observer: &Observer,
     t: f64,
     x: &[f64],
     dx: &mut [f64],
     q: &mut [f64],
     singular: &mut Vec<usize>,
+    joint_moments: &mut [f64],
     rec: &mut R,
 ) -> Result<Result<(), SimError>, R::Error> {
-    if let Err(e) = sys.rhs(t, x, dx) {
-        return Ok(Err(e));
+    let observed = observer.observe(sys, x);
+    if !observed {
+        if let Err(e) = sys.rhs(t, x, dx) {
+            return Ok(Err(e));
+        }
     }
     let n = sys.model.len();
     q[0..3].copy_from_slice(&x[0..3]);
@@ -189,17 +259,20 @@ fn record<R: Recorder>(
             Err(_) => return Ok(Err(SimError::Diverged { t })),
         }
     }
-    let mut joint_moments = sys.tau.clone();
-    for (j, d) in joint_moments.iter_mut().zip(&sys.driver_moments) {
-        *j += d;
+    for ((j, t), d) in joint_moments
+        .iter_mut()
+        .zip(&sys.tau)
+        .zip(&sys.driver_moments)
+    {
+        *j = t + d;
     }
     let m = sys.momenta();
     let sample = Sample {
         t,
         q,
         y: &sys.y,
-        ydot: &sys.ydot,
-        joint_moments: &joint_moments,
+        ydot: if observed { &[] } else { &sys.ydot },
+        joint_moments,
         driver_moments: &sys.driver_moments,
         contacts: &sys.contacts,
         energy: sys.energy(),
@@ -238,6 +311,8 @@ pub fn run<R: Recorder>(
     let mut dx = vec![0.0; len];
     let mut q = vec![0.0; 3 * n + 3];
     let mut singular = Vec::with_capacity(n);
+    let mut joint_moments = vec![0.0; 3 * n + 3];
+    let observer = Observer::new(&sys, rec);
     let mut out = vec![0.0; len];
     let dt_out = 1.0 / settings.output_rate;
     let n_out = (settings.duration * settings.output_rate).round() as usize;
@@ -245,7 +320,17 @@ pub fn run<R: Recorder>(
     let mut evaluations = 0usize;
     let mut steps = 0usize;
     let mut last = 0.0;
-    if let Err(e) = record(&mut sys, 0.0, &x, &mut dx, &mut q, &mut singular, rec)? {
+    if let Err(e) = record(
+        &mut sys,
+        &observer,
+        0.0,
+        &x,
+        &mut dx,
+        &mut q,
+        &mut singular,
+        &mut joint_moments,
+        rec,
+    )? {
         return Ok(Outcome::Failed { at: 0.0, error: e });
     }
     progress(0.0);
@@ -290,7 +375,17 @@ pub fn run<R: Recorder>(
                 sys.normalize(&mut x);
                 sys.apply_drivers_to_state(t, &mut x);
                 if (i + 1) % per_out == 0 || last_step {
-                    if let Err(e) = record(&mut sys, t, &x, &mut dx, &mut q, &mut singular, rec)? {
+                    if let Err(e) = record(
+                        &mut sys,
+                        &observer,
+                        t,
+                        &x,
+                        &mut dx,
+                        &mut q,
+                        &mut singular,
+                        &mut joint_moments,
+                        rec,
+                    )? {
                         return Ok(Outcome::Failed { at: last, error: e });
                     }
                     last = t;
@@ -356,9 +451,17 @@ pub fn run<R: Recorder>(
                         pair.dense(theta, &mut out);
                         sys.normalize(&mut out);
                         sys.apply_drivers_to_state(to, &mut out);
-                        if let Err(e) =
-                            record(&mut sys, to, &out, &mut dx, &mut q, &mut singular, rec)?
-                        {
+                        if let Err(e) = record(
+                            &mut sys,
+                            &observer,
+                            to,
+                            &out,
+                            &mut dx,
+                            &mut q,
+                            &mut singular,
+                            &mut joint_moments,
+                            rec,
+                        )? {
                             return Ok(Outcome::Failed { at: last, error: e });
                         }
                         last = to;
@@ -396,4 +499,82 @@ pub fn run<R: Recorder>(
         }
     }
     Ok(Outcome::Completed { evaluations, steps })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::simulate::record::Memory;
+    use crate::simulate::scenario::{load_scenario, BUILTIN_SCENARIOS};
+
+    /// Memory that asks for the speed rates or not.
+    struct Asking(Memory, bool);
+
+    impl Recorder for Asking {
+        type Error = std::convert::Infallible;
+        fn record(&mut self, s: &Sample) -> Result<(), Self::Error> {
+            if self.1 {
+                assert_eq!(s.ydot.len(), s.y.len());
+            }
+            self.0.record(s)
+        }
+        fn needs_rates(&self) -> bool {
+            self.1
+        }
+    }
+
+    #[test]
+    fn samples_without_rates_are_those_of_the_explicit_evaluation() {
+        // Every built-in scenario (short), with every integrator: the samples of a recorder
+        // that needs no rates equal, bit for bit, those taken after a full evaluation.
+        let methods = [
+            None,
+            Some(Method::Rk4 { step: 1e-4 }),
+            Some(Method::Dopri5(Tolerances {
+                rtol: 1e-6,
+                atol: 1e-8,
+                max_step: 1e-2,
+                min_step: 1e-12,
+            })),
+        ];
+        let mut observed = 0;
+        for b in BUILTIN_SCENARIOS {
+            let sc = load_scenario(b.name).unwrap();
+            let y0 = sc
+                .initial
+                .speeds
+                .clone()
+                .unwrap_or_else(|| vec![0.0; sc.initial.q.len()]);
+            for method in methods {
+                let settings = RunSettings {
+                    duration: sc.settings.duration.min(0.3),
+                    output_rate: 100.0,
+                    method: method.unwrap_or(sc.settings.method),
+                    ..sc.settings
+                };
+                let go = |rates: bool| {
+                    let mut rec = Asking(Memory::default(), rates);
+                    let outcome = run(
+                        &sc.model,
+                        &sc.setup,
+                        &sc.initial.configuration,
+                        &y0,
+                        &settings,
+                        &mut rec,
+                        &AtomicBool::new(false),
+                        &mut |_| {},
+                    )
+                    .unwrap();
+                    (outcome, rec.0)
+                };
+                let (full, cheap) = (go(true), go(false));
+                assert!(cheap.1.t.len() > 10, "{}", b.name);
+                assert_eq!(full, cheap, "{} {method:?}", b.name);
+                if sc.setup.drivers.is_empty() {
+                    observed += 1;
+                }
+            }
+        }
+        assert!(observed >= 6, "{observed}");
+    }
 }
