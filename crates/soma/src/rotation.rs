@@ -678,11 +678,7 @@ fn decompose_body_fixed(
     if sequence.is_tait_bryan() {
         return tait_bryan(sequence, m, tolerance, free, [true; 3]);
     }
-    let [first, second, _] = sequence.axes();
-    let i = first.index();
-    let j = second.index();
-    let k = 3 - i - j;
-    let e = if (i + 1) % 3 == j { 1.0 } else { -1.0 };
+    let (i, j, k, e) = axes_and_sign(sequence);
     let r = |row: usize, col: usize| m[(row, col)];
     // Row i is [c2, s2 s3, e s2 c3] in columns (i, j, k).
     let sin_middle = r(i, j).hypot(r(i, k));
@@ -698,6 +694,16 @@ fn decompose_body_fixed(
     ([t1, t2, t3], sin_middle)
 }
 
+/// The axis indices (i, j, k) of a sequence's first two axes and the remaining one, and the
+/// sign e = +1 when (i, j, k) is a cyclic permutation of (0, 1, 2), otherwise -1.
+fn axes_and_sign(sequence: Sequence) -> (usize, usize, usize, f64) {
+    let [first, second, _] = sequence.axes();
+    let i = first.index();
+    let j = second.index();
+    let e = if (i + 1) % 3 == j { 1.0 } else { -1.0 };
+    (i, j, 3 - i - j, e)
+}
+
 /// The Tait-Bryan case of [`decompose_body_fixed`], computing only the angles that `need`
 /// names (the others 0).
 fn tait_bryan(
@@ -707,11 +713,7 @@ fn tait_bryan(
     free: FreeAngle,
     need: [bool; 3],
 ) -> ([f64; 3], f64) {
-    let [first, second, _] = sequence.axes();
-    let i = first.index();
-    let j = second.index();
-    let k = 3 - i - j;
-    let e = if (i + 1) % 3 == j { 1.0 } else { -1.0 };
+    let (i, j, k, e) = axes_and_sign(sequence);
     let r = |row: usize, col: usize| m[(row, col)];
     let angle = |a: usize, y: f64, x: f64| if need[a] { y.atan2(x) } else { 0.0 };
     // Row i is [c2 c3, -e c2 s3, e s2] in columns (i, j, k).

@@ -227,62 +227,89 @@ impl Observer {
     }
 }
 
-#[allow(clippy::too_many_arguments)]
-fn record<R: Recorder>(
-    sys: &mut System,
-    observer: &Observer,
-    t: f64,
-    x: &[f64],
-    dx: &mut [f64],
-    q: &mut [f64],
-    singular: &mut Vec<usize>,
-    joint_moments: &mut [f64],
-    rec: &mut R,
-) -> Result<Result<(), SimError>, R::Error> {
-    let observed = observer.observe(sys, x);
-    if !observed {
-        if let Err(e) = sys.rhs(t, x, dx) {
-            return Ok(Err(e));
+/// The scratch space of the samples.
+struct Sampler {
+    observer: Observer,
+    /// The generalized coordinates (Bryant angles).
+    q: Vec<f64>,
+    /// Bodies at their Bryant singularity.
+    singular: Vec<usize>,
+    /// Passive plus driver moments.
+    joint_moments: Vec<f64>,
+}
+
+impl Sampler {
+    fn new<R: Recorder>(sys: &System, rec: &R) -> Sampler {
+        let n = sys.model.len();
+        Sampler {
+            observer: Observer::new(sys, rec),
+            q: vec![0.0; 3 * n + 3],
+            singular: Vec::with_capacity(n),
+            joint_moments: vec![0.0; 3 * n + 3],
         }
     }
-    let n = sys.model.len();
-    q[0..3].copy_from_slice(&x[0..3]);
-    singular.clear();
-    for i in 0..n {
-        match angles_from_matrix_lenient(Sequence::XYZ, Convention::BodyFixed, &sys.cfg.S_JK[i]) {
-            Ok((a, s)) => {
-                q[3 * i + 3..3 * i + 6].copy_from_slice(&a);
-                if s.is_some() {
-                    singular.push(i + 1);
-                }
+
+    /// Hand the recorder the sample of state `x` at `t` (`dx` scratch of the state's length).
+    fn record<R: Recorder>(
+        &mut self,
+        sys: &mut System,
+        t: f64,
+        x: &[f64],
+        dx: &mut [f64],
+        rec: &mut R,
+    ) -> Result<Result<(), SimError>, R::Error> {
+        let Sampler {
+            observer,
+            q,
+            singular,
+            joint_moments,
+        } = self;
+        let observed = observer.observe(sys, x);
+        if !observed {
+            if let Err(e) = sys.rhs(t, x, dx) {
+                return Ok(Err(e));
             }
-            Err(_) => return Ok(Err(SimError::Diverged { t })),
         }
+        let n = sys.model.len();
+        q[0..3].copy_from_slice(&x[0..3]);
+        singular.clear();
+        for i in 0..n {
+            match angles_from_matrix_lenient(Sequence::XYZ, Convention::BodyFixed, &sys.cfg.S_JK[i])
+            {
+                Ok((a, s)) => {
+                    q[3 * i + 3..3 * i + 6].copy_from_slice(&a);
+                    if s.is_some() {
+                        singular.push(i + 1);
+                    }
+                }
+                Err(_) => return Ok(Err(SimError::Diverged { t })),
+            }
+        }
+        for ((j, t), d) in joint_moments
+            .iter_mut()
+            .zip(&sys.tau)
+            .zip(&sys.driver_moments)
+        {
+            *j = t + d;
+        }
+        let m = sys.momenta();
+        let sample = Sample {
+            t,
+            q,
+            y: &sys.y,
+            ydot: if observed { &[] } else { &sys.ydot },
+            joint_moments,
+            driver_moments: &sys.driver_moments,
+            contacts: &sys.contacts,
+            energy: sys.energy(),
+            mass_center: m.p_OG_0,
+            linear_momentum: m.linear,
+            angular_momentum: m.angular_about_mass_center,
+            singular,
+        };
+        rec.record(&sample)?;
+        Ok(Ok(()))
     }
-    for ((j, t), d) in joint_moments
-        .iter_mut()
-        .zip(&sys.tau)
-        .zip(&sys.driver_moments)
-    {
-        *j = t + d;
-    }
-    let m = sys.momenta();
-    let sample = Sample {
-        t,
-        q,
-        y: &sys.y,
-        ydot: if observed { &[] } else { &sys.ydot },
-        joint_moments,
-        driver_moments: &sys.driver_moments,
-        contacts: &sys.contacts,
-        energy: sys.energy(),
-        mass_center: m.p_OG_0,
-        linear_momentum: m.linear,
-        angular_momentum: m.angular_about_mass_center,
-        singular,
-    };
-    rec.record(&sample)?;
-    Ok(Ok(()))
 }
 
 /// Simulate `model` under `setup` from (cfg0, y0) at t = 0. `stop` ends the run early with a
@@ -309,10 +336,7 @@ pub fn run<R: Recorder>(
         }
     }
     let mut dx = vec![0.0; len];
-    let mut q = vec![0.0; 3 * n + 3];
-    let mut singular = Vec::with_capacity(n);
-    let mut joint_moments = vec![0.0; 3 * n + 3];
-    let observer = Observer::new(&sys, rec);
+    let mut sampler = Sampler::new(&sys, rec);
     let mut out = vec![0.0; len];
     let dt_out = 1.0 / settings.output_rate;
     let n_out = (settings.duration * settings.output_rate).round() as usize;
@@ -320,17 +344,7 @@ pub fn run<R: Recorder>(
     let mut evaluations = 0usize;
     let mut steps = 0usize;
     let mut last = 0.0;
-    if let Err(e) = record(
-        &mut sys,
-        &observer,
-        0.0,
-        &x,
-        &mut dx,
-        &mut q,
-        &mut singular,
-        &mut joint_moments,
-        rec,
-    )? {
+    if let Err(e) = sampler.record(&mut sys, 0.0, &x, &mut dx, rec)? {
         return Ok(Outcome::Failed { at: 0.0, error: e });
     }
     progress(0.0);
@@ -375,17 +389,7 @@ pub fn run<R: Recorder>(
                 sys.normalize(&mut x);
                 sys.apply_drivers_to_state(t, &mut x);
                 if (i + 1) % per_out == 0 || last_step {
-                    if let Err(e) = record(
-                        &mut sys,
-                        &observer,
-                        t,
-                        &x,
-                        &mut dx,
-                        &mut q,
-                        &mut singular,
-                        &mut joint_moments,
-                        rec,
-                    )? {
+                    if let Err(e) = sampler.record(&mut sys, t, &x, &mut dx, rec)? {
                         return Ok(Outcome::Failed { at: last, error: e });
                     }
                     last = t;
@@ -451,17 +455,7 @@ pub fn run<R: Recorder>(
                         pair.dense(theta, &mut out);
                         sys.normalize(&mut out);
                         sys.apply_drivers_to_state(to, &mut out);
-                        if let Err(e) = record(
-                            &mut sys,
-                            &observer,
-                            to,
-                            &out,
-                            &mut dx,
-                            &mut q,
-                            &mut singular,
-                            &mut joint_moments,
-                            rec,
-                        )? {
+                        if let Err(e) = sampler.record(&mut sys, to, &out, &mut dx, rec)? {
                             return Ok(Outcome::Failed { at: last, error: e });
                         }
                         last = to;
