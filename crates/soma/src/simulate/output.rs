@@ -1344,7 +1344,14 @@ fn tick_formatter(lo: f64, hi: f64) -> impl Fn(&f64) -> String {
         } else if scientific {
             format!("{v:.3e}")
         } else {
-            format!("{v:.decimals$}")
+            let text = format!("{v:.decimals$}");
+            // A tick a rounding error below zero reads 0, not -0.00.
+            match text.strip_prefix('-') {
+                Some(digits) if digits.bytes().all(|c| c == b'0' || c == b'.') => {
+                    digits.to_string()
+                }
+                _ => text,
+            }
         }
     }
 }
@@ -1385,8 +1392,11 @@ pub(crate) fn draw_panels<DB: DrawingBackend>(
             .map_err(|e| e.to_string())?;
         let x_tick = tick_formatter(x_range.0, x_range.1);
         let y_tick = tick_formatter(y0, y1);
+        // Grid lines at the labelled ticks only: the minor mesh (ten lines between ticks) cost
+        // most of the drawing and crowded the curves.
         chart
             .configure_mesh()
+            .max_light_lines(0)
             .x_desc("time (s)")
             .y_desc(panel.y_desc.as_str())
             .x_label_formatter(&x_tick)
@@ -1587,6 +1597,15 @@ mod tests {
             to_opensim(Vector3::new(1.0, 2.0, 3.0)),
             Vector3::new(1.0, 3.0, -2.0)
         );
+    }
+
+    #[test]
+    fn ticks_a_rounding_error_below_zero_read_zero() {
+        let f = tick_formatter(-0.95, 0.05);
+        assert_eq!(f(&-1.1e-17), "0.0");
+        assert_eq!(f(&-0.1), "-0.1");
+        assert_eq!(f(&0.0), "0");
+        assert_eq!(tick_formatter(-2e-6, 1e-6)(&-1e-22), "-1.000e-22");
     }
 
     #[test]
