@@ -642,9 +642,7 @@ enum FreeAngle {
 /// unit quaternion), without checking it: those of [`angles_from_matrix_lenient`] with
 /// `Convention::BodyFixed` (the first angle zero within [`SINGULARITY_TOLERANCE`] of the
 /// singularity), in the sequence's order, and the margin (|cos| of the middle angle for
-/// Tait-Bryan sequences). For tests of hot loops; anything else should use the checked
-/// functions.
-#[cfg(test)]
+/// Tait-Bryan sequences). For hot loops; anything else should use the checked functions.
 pub(crate) fn body_fixed_angles_unchecked(sequence: Sequence, s: &Matrix3<f64>) -> ([f64; 3], f64) {
     decompose_body_fixed(sequence, s, SINGULARITY_TOLERANCE, FreeAngle::First)
 }

@@ -373,11 +373,17 @@ pub(crate) fn passive(
     mut damping: Option<&mut [Matrix3<f64>]>,
     mut stiffness: Option<&mut [Matrix3<f64>]>,
 ) -> f64 {
+    // Zero for the joints without properties (the others are written below).
+    let used = props.len().min(model.len());
     for m in [damping.as_deref_mut(), stiffness.as_deref_mut()]
         .into_iter()
         .flatten()
     {
-        m.fill(Matrix3::zeros());
+        for (i, x) in m.iter_mut().enumerate() {
+            if i >= used || props[i].is_none() {
+                *x = Matrix3::zeros();
+            }
+        }
     }
     let mut potential = 0.0;
     for (i, p) in props.iter().enumerate().take(model.len()) {
@@ -400,8 +406,10 @@ pub(crate) fn passive(
             potential += 0.5 * p.stiffness * a2 + 0.25 * p.stiffness_cubic * a2 * a2;
             if stiffness.is_some() {
                 // S_JN ((k + k3 |φ|²) I + 2 k3 φ φᵀ) S_JNᵀ = (k + k3 |φ|²) I + 2 k3 (S_JN φ)(S_JN φ)ᵀ.
-                kmat =
-                    Matrix3::identity() * k + n_phi * n_phi.transpose() * (2.0 * p.stiffness_cubic);
+                kmat = Matrix3::identity() * k;
+                if p.stiffness_cubic != 0.0 {
+                    kmat += n_phi * n_phi.transpose() * (2.0 * p.stiffness_cubic);
+                }
             }
         }
         m -= w * p.damping;

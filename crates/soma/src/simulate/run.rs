@@ -10,7 +10,7 @@ use super::system::{state_len, Setup, SimError, System, MAX_SPEED};
 use crate::dynamics::{passive, LimitArcs};
 use crate::kinematics::{update_positions, update_velocities, Configuration};
 use crate::model::{Model, RootJoint};
-use crate::rotation::{angles_from_matrix_lenient, Convention, Sequence};
+use crate::rotation::{body_fixed_angles_unchecked, Sequence, SINGULARITY_TOLERANCE};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The integration method.
@@ -274,15 +274,15 @@ impl Sampler {
         q[0..3].copy_from_slice(&x[0..3]);
         singular.clear();
         for i in 0..n {
-            match angles_from_matrix_lenient(Sequence::XYZ, Convention::BodyFixed, &sys.cfg.S_JK[i])
-            {
-                Ok((a, s)) => {
-                    q[3 * i + 3..3 * i + 6].copy_from_slice(&a);
-                    if s.is_some() {
-                        singular.push(i + 1);
-                    }
-                }
-                Err(_) => return Ok(Err(SimError::Diverged { t })),
+            // Those of `angles_from_matrix_lenient` (body-fixed XYZ), without its check that
+            // S_JK is a rotation: it comes from a unit quaternion of a finite state.
+            let (a, margin) = body_fixed_angles_unchecked(Sequence::XYZ, &sys.cfg.S_JK[i]);
+            if a.iter().any(|v| !v.is_finite()) {
+                return Ok(Err(SimError::Diverged { t }));
+            }
+            q[3 * i + 3..3 * i + 6].copy_from_slice(&a);
+            if margin < SINGULARITY_TOLERANCE {
+                singular.push(i + 1);
             }
         }
         for ((j, t), d) in joint_moments
