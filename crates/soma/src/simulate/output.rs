@@ -1410,8 +1410,11 @@ pub(crate) fn draw_panels<DB: DrawingBackend>(
                 COLORS[i % COLORS.len()]
             };
             let style = color.stroke_width(2);
+            let pixels: Vec<(i32, i32)> = pts.iter().map(|p| chart.backend_coord(p)).collect();
+            let keep = on_the_line(&pixels);
+            let pts = pts.iter().zip(keep).filter_map(|(p, k)| k.then_some(*p));
             chart
-                .draw_series(LineSeries::new(pts.iter().copied(), style))
+                .draw_series(LineSeries::new(pts, style))
                 .map_err(|e| e.to_string())?
                 .label(label.as_str())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
@@ -1425,6 +1428,28 @@ pub(crate) fn draw_panels<DB: DrawingBackend>(
             .map_err(|e| e.to_string())?;
     }
     Ok(())
+}
+
+/// Which points of a polyline (pixel coordinates) to draw: all but those on the straight
+/// segment between the last one kept and the next one (a flat or straight stretch becomes one
+/// segment; a repeated pixel, nothing), so that the line drawn is the same, with fewer points.
+fn on_the_line(p: &[(i32, i32)]) -> Vec<bool> {
+    let mut keep = vec![true; p.len()];
+    let mut last = 0;
+    for b in 1..p.len().saturating_sub(1) {
+        let (a, c) = (p[last], p[b + 1]);
+        let (u, v) = (
+            (i64::from(p[b].0 - a.0), i64::from(p[b].1 - a.1)),
+            (i64::from(c.0 - p[b].0), i64::from(c.1 - p[b].1)),
+        );
+        let straight = u.0 * v.1 == u.1 * v.0 && u.0 * v.0 + u.1 * v.1 >= 0;
+        if straight {
+            keep[b] = false;
+        } else {
+            last = b;
+        }
+    }
+    keep
 }
 
 fn opt(v: Option<f64>, unit: &str) -> String {
@@ -1597,6 +1622,33 @@ mod tests {
             to_opensim(Vector3::new(1.0, 2.0, 3.0)),
             Vector3::new(1.0, 3.0, -2.0)
         );
+    }
+
+    #[test]
+    fn lines_keep_their_corners_only() {
+        // Flat and straight stretches and repeated pixels collapse; corners, ends and
+        // reversals stay.
+        let p = [
+            (0, 5),
+            (1, 5),
+            (2, 5),
+            (2, 5),
+            (3, 4),
+            (4, 3),
+            (5, 3),
+            (4, 3),
+            (6, 9),
+        ];
+        let keep = on_the_line(&p);
+        let kept: Vec<_> = p
+            .iter()
+            .zip(&keep)
+            .filter(|(_, k)| **k)
+            .map(|(q, _)| *q)
+            .collect();
+        assert_eq!(kept, [(0, 5), (2, 5), (4, 3), (5, 3), (4, 3), (6, 9)]);
+        assert_eq!(on_the_line(&[(0, 0), (0, 0)]), [true, true]);
+        assert!(on_the_line(&[]).is_empty());
     }
 
     #[test]
