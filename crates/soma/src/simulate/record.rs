@@ -42,8 +42,8 @@ pub struct Sample<'a> {
     pub q: &'a [f64],
     /// Generalized speeds y (3N+3, Huston Table 11.5).
     pub y: &'a [f64],
-    /// Speed rates ẏ (3N+3), explicit (the dynamics at this state); empty when the recorder
-    /// does not ask for them ([`Recorder::accelerations`]) and nothing is driven.
+    /// Speed rates ẏ (3N+3) of the explicit equations of motion; empty for a recorder that
+    /// needs none ([`Recorder::needs_rates`] false) in a run without drivers.
     pub ydot: &'a [f64],
     /// Total joint moments applied at each joint (3N+3, in each lower body's frame, N m;
     /// entries 0..6 the root's force and moment): drivers + passive + given moments.
@@ -71,15 +71,17 @@ pub trait Recorder {
     type Error;
     /// One output time.
     fn record(&mut self, sample: &Sample) -> Result<(), Self::Error>;
-    /// Whether the samples must carry the speed rates ẏ: without them, and with nothing
-    /// driven, a sample costs no articulated-body pass.
-    fn accelerations(&self) -> bool {
+    /// Whether the samples must carry the speed rates ẏ ([`Sample::ydot`]). They take an
+    /// evaluation of the equations of motion at each sample; without drivers, every other
+    /// quantity of a sample is the same without it (bit for bit), and cheaper. True unless a
+    /// recorder says otherwise.
+    fn needs_rates(&self) -> bool {
         true
     }
 }
 
 /// Keeps every sample in memory (for tests and small runs).
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Memory {
     /// Times.
     pub t: Vec<f64>,
@@ -107,10 +109,6 @@ pub struct Memory {
 
 impl Recorder for Memory {
     type Error = std::convert::Infallible;
-    /// Memory keeps no ẏ.
-    fn accelerations(&self) -> bool {
-        false
-    }
     fn record(&mut self, s: &Sample) -> Result<(), Self::Error> {
         self.t.push(s.t);
         self.q.push(s.q.to_vec());
@@ -124,5 +122,9 @@ impl Recorder for Memory {
         self.angular_momentum.push(s.angular_momentum);
         self.singular.push(s.singular.to_vec());
         Ok(())
+    }
+    /// It keeps no rates.
+    fn needs_rates(&self) -> bool {
+        false
     }
 }

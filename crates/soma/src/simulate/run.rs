@@ -8,7 +8,7 @@ use super::semi_implicit::semi_implicit_euler_step;
 use super::system::{state_len, Setup, SimError, System};
 use crate::kinematics::Configuration;
 use crate::model::Model;
-use crate::rotation::{angles_from_matrix_lenient, Convention, Sequence};
+use crate::rotation::{body_fixed_angles_unchecked, Sequence, SINGULARITY_TOLERANCE};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The integration method.
@@ -163,54 +163,88 @@ impl Adaptive {
     }
 }
 
-fn record<R: Recorder>(
-    sys: &mut System,
-    t: f64,
-    x: &[f64],
-    dx: &mut [f64],
-    q: &mut [f64],
-    singular: &mut Vec<usize>,
-    rec: &mut R,
-) -> Result<Result<(), SimError>, R::Error> {
-    let with_ydot = match sys.observe(t, x, rec.accelerations(), dx) {
-        Ok(w) => w,
-        Err(e) => return Ok(Err(e)),
-    };
-    let n = sys.model.len();
-    q[0..3].copy_from_slice(&x[0..3]);
-    singular.clear();
-    for i in 0..n {
-        match angles_from_matrix_lenient(Sequence::XYZ, Convention::BodyFixed, &sys.cfg.S_JK[i]) {
-            Ok((a, s)) => {
-                q[3 * i + 3..3 * i + 6].copy_from_slice(&a);
-                if s.is_some() {
-                    singular.push(i + 1);
-                }
-            }
-            Err(_) => return Ok(Err(SimError::Diverged { t })),
+/// The scratch space of the samples.
+struct Sampler {
+    /// Whether the recorder needs the speed rates ([`Recorder::needs_rates`]).
+    rates: bool,
+    /// The generalized coordinates (Bryant angles).
+    q: Vec<f64>,
+    /// Bodies at their Bryant singularity.
+    singular: Vec<usize>,
+    /// Passive plus driver moments.
+    joint_moments: Vec<f64>,
+}
+
+impl Sampler {
+    fn new<R: Recorder>(sys: &System, rec: &R) -> Sampler {
+        let n = sys.model.len();
+        Sampler {
+            rates: rec.needs_rates(),
+            q: vec![0.0; 3 * n + 3],
+            singular: Vec::with_capacity(n),
+            joint_moments: vec![0.0; 3 * n + 3],
         }
     }
-    let mut joint_moments = sys.tau.clone();
-    for (j, d) in joint_moments.iter_mut().zip(&sys.driver_moments) {
-        *j += d;
+
+    /// Hand the recorder the sample of state `x` at `t` (`dx` scratch of the state's length).
+    fn record<R: Recorder>(
+        &mut self,
+        sys: &mut System,
+        t: f64,
+        x: &[f64],
+        dx: &mut [f64],
+        rec: &mut R,
+    ) -> Result<Result<(), SimError>, R::Error> {
+        let Sampler {
+            rates,
+            q,
+            singular,
+            joint_moments,
+        } = self;
+        let with_rates = match sys.observe(t, x, *rates, dx) {
+            Ok(w) => w,
+            Err(e) => return Ok(Err(e)),
+        };
+        let n = sys.model.len();
+        q[0..3].copy_from_slice(&x[0..3]);
+        singular.clear();
+        for i in 0..n {
+            // Those of `angles_from_matrix_lenient` (body-fixed XYZ), without its check that
+            // S_JK is a rotation: it comes from a unit quaternion of a finite state.
+            let (a, margin) = body_fixed_angles_unchecked(Sequence::XYZ, &sys.cfg.S_JK[i]);
+            if a.iter().any(|v| !v.is_finite()) {
+                return Ok(Err(SimError::Diverged { t }));
+            }
+            q[3 * i + 3..3 * i + 6].copy_from_slice(&a);
+            if margin < SINGULARITY_TOLERANCE {
+                singular.push(i + 1);
+            }
+        }
+        for ((j, t), d) in joint_moments
+            .iter_mut()
+            .zip(&sys.tau)
+            .zip(&sys.driver_moments)
+        {
+            *j = t + d;
+        }
+        let m = sys.momenta();
+        let sample = Sample {
+            t,
+            q,
+            y: &sys.y,
+            ydot: if with_rates { &sys.ydot } else { &[] },
+            joint_moments,
+            driver_moments: &sys.driver_moments,
+            contacts: &sys.contacts,
+            energy: sys.energy(),
+            mass_center: m.p_OG_0,
+            linear_momentum: m.linear,
+            angular_momentum: m.angular_about_mass_center,
+            singular,
+        };
+        rec.record(&sample)?;
+        Ok(Ok(()))
     }
-    let m = sys.momenta();
-    let sample = Sample {
-        t,
-        q,
-        y: &sys.y,
-        ydot: if with_ydot { &sys.ydot } else { &[] },
-        joint_moments: &joint_moments,
-        driver_moments: &sys.driver_moments,
-        contacts: &sys.contacts,
-        energy: sys.energy(),
-        mass_center: m.p_OG_0,
-        linear_momentum: m.linear,
-        angular_momentum: m.angular_about_mass_center,
-        singular,
-    };
-    rec.record(&sample)?;
-    Ok(Ok(()))
 }
 
 /// Simulate `model` under `setup` from (cfg0, y0) at t = 0. `stop` ends the run early with a
@@ -237,8 +271,7 @@ pub fn run<R: Recorder>(
         }
     }
     let mut dx = vec![0.0; len];
-    let mut q = vec![0.0; 3 * n + 3];
-    let mut singular = Vec::with_capacity(n);
+    let mut sampler = Sampler::new(&sys, rec);
     let mut out = vec![0.0; len];
     let dt_out = 1.0 / settings.output_rate;
     let n_out = (settings.duration * settings.output_rate).round() as usize;
@@ -246,7 +279,7 @@ pub fn run<R: Recorder>(
     let mut evaluations = 0usize;
     let mut steps = 0usize;
     let mut last = 0.0;
-    if let Err(e) = record(&mut sys, 0.0, &x, &mut dx, &mut q, &mut singular, rec)? {
+    if let Err(e) = sampler.record(&mut sys, 0.0, &x, &mut dx, rec)? {
         return Ok(Outcome::Failed { at: 0.0, error: e });
     }
     progress(0.0);
@@ -291,7 +324,7 @@ pub fn run<R: Recorder>(
                 sys.normalize(&mut x);
                 sys.apply_drivers_to_state(t, &mut x);
                 if (i + 1) % per_out == 0 || last_step {
-                    if let Err(e) = record(&mut sys, t, &x, &mut dx, &mut q, &mut singular, rec)? {
+                    if let Err(e) = sampler.record(&mut sys, t, &x, &mut dx, rec)? {
                         return Ok(Outcome::Failed { at: last, error: e });
                     }
                     last = t;
@@ -357,9 +390,7 @@ pub fn run<R: Recorder>(
                         pair.dense(theta, &mut out);
                         sys.normalize(&mut out);
                         sys.apply_drivers_to_state(to, &mut out);
-                        if let Err(e) =
-                            record(&mut sys, to, &out, &mut dx, &mut q, &mut singular, rec)?
-                        {
+                        if let Err(e) = sampler.record(&mut sys, to, &out, &mut dx, rec)? {
                             return Ok(Outcome::Failed { at: last, error: e });
                         }
                         last = to;
@@ -397,4 +428,82 @@ pub fn run<R: Recorder>(
         }
     }
     Ok(Outcome::Completed { evaluations, steps })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::simulate::record::Memory;
+    use crate::simulate::scenario::{load_scenario, BUILTIN_SCENARIOS};
+
+    /// Memory that asks for the speed rates or not.
+    struct Asking(Memory, bool);
+
+    impl Recorder for Asking {
+        type Error = std::convert::Infallible;
+        fn record(&mut self, s: &Sample) -> Result<(), Self::Error> {
+            if self.1 {
+                assert_eq!(s.ydot.len(), s.y.len());
+            }
+            self.0.record(s)
+        }
+        fn needs_rates(&self) -> bool {
+            self.1
+        }
+    }
+
+    #[test]
+    fn samples_without_rates_are_those_of_the_explicit_evaluation() {
+        // Every built-in scenario (short), with every integrator: the samples of a recorder
+        // that needs no rates equal, bit for bit, those taken after a full evaluation.
+        let methods = [
+            None,
+            Some(Method::Rk4 { step: 1e-4 }),
+            Some(Method::Dopri5(Tolerances {
+                rtol: 1e-6,
+                atol: 1e-8,
+                max_step: 1e-2,
+                min_step: 1e-12,
+            })),
+        ];
+        let mut observed = 0;
+        for b in BUILTIN_SCENARIOS {
+            let sc = load_scenario(b.name).unwrap();
+            let y0 = sc
+                .initial
+                .speeds
+                .clone()
+                .unwrap_or_else(|| vec![0.0; sc.initial.q.len()]);
+            for method in methods {
+                let settings = RunSettings {
+                    duration: sc.settings.duration.min(0.3),
+                    output_rate: 100.0,
+                    method: method.unwrap_or(sc.settings.method),
+                    ..sc.settings
+                };
+                let go = |rates: bool| {
+                    let mut rec = Asking(Memory::default(), rates);
+                    let outcome = run(
+                        &sc.model,
+                        &sc.setup,
+                        &sc.initial.configuration,
+                        &y0,
+                        &settings,
+                        &mut rec,
+                        &AtomicBool::new(false),
+                        &mut |_| {},
+                    )
+                    .unwrap();
+                    (outcome, rec.0)
+                };
+                let (full, cheap) = (go(true), go(false));
+                assert!(cheap.1.t.len() > 10, "{}", b.name);
+                assert_eq!(full, cheap, "{} {method:?}", b.name);
+                if sc.setup.drivers.is_empty() {
+                    observed += 1;
+                }
+            }
+        }
+        assert!(observed >= 6, "{observed}");
+    }
 }

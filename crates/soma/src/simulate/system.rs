@@ -17,7 +17,7 @@
 // Index loops over several arrays at once read closer to the formulas than zipped iterators.
 #![allow(clippy::needless_range_loop)]
 
-use super::contact::{ground_contact, ground_force, ContactSphere, Ground};
+use super::contact::{contact_point, ground_contact, ground_force, ContactSphere, Ground};
 use super::functions::TimeFunction;
 use super::record::{ContactSample, EnergySample};
 use crate::dynamics::{
@@ -328,19 +328,20 @@ impl<'a> System<'a> {
         self.eval(t, x, None, true, dx)
     }
 
-    /// What a sample reports at (t, x): the passive and driver moments, the contacts and, when
-    /// `accelerations` is set or a driver acts (its moments come out of the dynamics), the
-    /// explicit speed rates ẏ. Returns whether ẏ (`self.ydot`, and the ẏ part of `dx`) was
-    /// computed; without it the articulated-body pass, most of an evaluation's cost, is skipped
-    /// (the moments and contacts of a sample do not depend on it when nothing is driven).
+    /// What a sample reports at (t, x), as [`System::rhs`] computes it: the passive and
+    /// driver moments, the contacts and, when `rates` is set or a coordinate is driven (a
+    /// driver, or a pinned root: their moments come out of the dynamics), the explicit speed
+    /// rates ẏ. Returns whether ẏ (`self.ydot`, and the ẏ part of `dx`) was computed; without
+    /// it the articulated-body pass, most of an evaluation's cost, is skipped (with nothing
+    /// driven, the moments and contacts do not depend on it).
     pub(crate) fn observe(
         &mut self,
         t: f64,
         x: &[f64],
-        accelerations: bool,
+        rates: bool,
         dx: &mut [f64],
     ) -> Result<bool, SimError> {
-        let dynamics = accelerations || !self.setup.drivers.is_empty();
+        let dynamics = rates || self.driven.iter().any(|&d| d);
         self.eval(t, x, None, dynamics, dx)?;
         Ok(dynamics)
     }
@@ -460,9 +461,7 @@ impl<'a> System<'a> {
         for (c, sample) in self.setup.contacts.iter().zip(self.contacts.iter_mut()) {
             let i = c.body - 1;
             let kin = &self.ws.kin;
-            let center = kin.p_OOk_0[i] + kin.S_0K[i] * c.center;
-            let p = center - Vector3::new(0.0, 0.0, c.radius);
-            let v = kin.v_OOk_0[i] + kin.w_0K_0[i].cross(&(p - kin.p_OOk_0[i]));
+            let (p, v) = contact_point(kin, c);
             // Implicit: the contact's damping C and stiffness K at the end of the step,
             // linearized as for the joints: F(p⁺, v⁺) ≈ F - h K v - h (C + h K) a_P.
             let (f, depth, applied) = if let Some(h) = implicit {

@@ -565,7 +565,7 @@ fn free_fall_far_from_the_origin_steps_like_zero_gravity() {
 /// A recorder that asks for ẏ gets it at every sample, with the same moments and contacts as
 /// one that does not (which, with nothing driven, gets an empty ẏ and skips the dynamics).
 #[test]
-fn samples_carry_accelerations_only_when_asked() {
+fn samples_carry_rates_only_when_asked() {
     struct WithYdot(Memory, Vec<Vec<f64>>);
     impl Recorder for WithYdot {
         type Error = std::convert::Infallible;
@@ -581,7 +581,7 @@ fn samples_carry_accelerations_only_when_asked() {
             self.1.push(s.ydot.len());
             self.0.record(s)
         }
-        fn accelerations(&self) -> bool {
+        fn needs_rates(&self) -> bool {
             false
         }
     }
