@@ -19,3 +19,14 @@ impl Lcg {
         (0..n).map(|_| scale * self.next()).collect()
     }
 }
+
+/// A built-in scenario by name and its initial speeds (zero where the scenario gives none).
+pub(crate) fn builtin_scenario(name: &str) -> (crate::simulate::Scenario, Vec<f64>) {
+    let sc = crate::simulate::load_scenario(name).unwrap();
+    let y0 = sc
+        .initial
+        .speeds
+        .clone()
+        .unwrap_or_else(|| vec![0.0; sc.initial.q.len()]);
+    (sc, y0)
+}

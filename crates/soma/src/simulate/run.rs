@@ -434,7 +434,7 @@ pub fn run<R: Recorder>(
 mod tests {
     use super::*;
     use crate::simulate::record::Memory;
-    use crate::simulate::scenario::{load_scenario, BUILTIN_SCENARIOS};
+    use crate::simulate::scenario::BUILTIN_SCENARIOS;
 
     /// Memory that asks for the speed rates or not.
     struct Asking(Memory, bool);
@@ -468,12 +468,7 @@ mod tests {
         ];
         let mut observed = 0;
         for b in BUILTIN_SCENARIOS {
-            let sc = load_scenario(b.name).unwrap();
-            let y0 = sc
-                .initial
-                .speeds
-                .clone()
-                .unwrap_or_else(|| vec![0.0; sc.initial.q.len()]);
+            let (sc, y0) = crate::test_util::builtin_scenario(b.name);
             for method in methods {
                 let settings = RunSettings {
                     duration: sc.settings.duration.min(0.3),

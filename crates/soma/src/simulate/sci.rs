@@ -201,7 +201,7 @@ fn fallback_fixed(out: &mut Vec<u8>, t: f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::simulate::{load_scenario, run, Recorder, RunSettings, Sample, BUILTIN_SCENARIOS};
+    use crate::simulate::{run, Recorder, RunSettings, Sample, BUILTIN_SCENARIOS};
     use crate::test_util::Lcg;
     use std::fmt::Write as _;
     use std::sync::atomic::AtomicBool;
@@ -392,12 +392,7 @@ mod tests {
     fn both_equal_the_standard_format_on_the_values_of_the_built_in_scenarios() {
         let mut rec = ResultsValues(Checker::new());
         for b in BUILTIN_SCENARIOS {
-            let sc = load_scenario(b.name).unwrap();
-            let y0 = sc
-                .initial
-                .speeds
-                .clone()
-                .unwrap_or_else(|| vec![0.0; sc.initial.q.len()]);
+            let (sc, y0) = crate::test_util::builtin_scenario(b.name);
             let settings = RunSettings {
                 duration: sc.settings.duration.min(0.5),
                 ..sc.settings
