@@ -54,8 +54,8 @@ pub fn dynamics(
         .iter()
         .zip(&ydot_crba)
         .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-    let e = energy(model, &pose.gravity, &ws);
-    let p = power(model, y, &forces, &ws);
+    let e = energy(model, &pose.gravity, &ws)?;
+    let p = power(model, y, &forces, &ws)?;
     let mo = momenta(model, &ws.kin);
     let names = coordinate_names(model);
     let kin = &ws.kin;

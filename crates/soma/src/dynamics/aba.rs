@@ -20,7 +20,7 @@ pub fn forward_dynamics_aba<'w>(
     forces: &Forces,
     ws: &'w mut Workspace,
 ) -> Result<&'w [f64], DynamicsError> {
-    validate(model, cfg, y, forces)?;
+    validate(model, cfg, y, forces, ws)?;
     prepare(model, cfg, y, forces.external, ws);
     let n = model.len();
     init_articulated(ws, &[], 0.0, &Vector6::zeros());

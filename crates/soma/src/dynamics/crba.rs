@@ -1,7 +1,7 @@
 //! The mass matrix by the composite rigid body algorithm (Featherstone 2008, Section 6.2), and
 //! forward dynamics from it: M ẏ = τ - C by Cholesky factorization.
 
-use super::workspace::{tau_at, validate, Workspace};
+use super::workspace::{check_workspace, tau_at, validate, Workspace};
 use super::{inverse_dynamics, DynamicsError, Forces};
 use crate::kinematics::Configuration;
 use crate::model::Model;
@@ -30,6 +30,7 @@ pub fn mass_matrix_crba<'w>(
     cfg: &Configuration,
     ws: &'w mut Workspace,
 ) -> Result<&'w DMatrix<f64>, DynamicsError> {
+    check_workspace(model, ws)?;
     cfg.validate(model)?;
     update_positions(model, cfg, &mut ws.kin);
     let Workspace {
@@ -178,7 +179,7 @@ pub fn forward_dynamics_crba<'w>(
     forces: &Forces,
     ws: &'w mut Workspace,
 ) -> Result<&'w [f64], DynamicsError> {
-    validate(model, cfg, y, forces)?;
+    validate(model, cfg, y, forces, ws)?;
     nonlinear_effects(model, cfg, y, forces, ws)?;
     let dof = 3 * model.len() + 3;
     for l in 0..dof {

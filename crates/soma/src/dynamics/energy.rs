@@ -1,7 +1,7 @@
 //! Kinetic and potential energy, and the power of each force.
 
-use super::workspace::Workspace;
-use super::{Forces, LoadFrame};
+use super::workspace::{check_workspace, validate_loads, Workspace};
+use super::{DynamicsError, Forces, LoadFrame};
 use crate::model::Model;
 
 /// Energies at a state, J.
@@ -25,20 +25,40 @@ pub struct Power {
 }
 
 /// Energies from the positions and velocities in `ws.kin` (e.g. after a dynamics call).
-pub fn energy(model: &Model, gravity: &nalgebra::Vector3<f64>, ws: &Workspace) -> Energy {
+/// Fails only for a workspace made for a model of another size.
+pub fn energy(
+    model: &Model,
+    gravity: &nalgebra::Vector3<f64>,
+    ws: &Workspace,
+) -> Result<Energy, DynamicsError> {
+    check_workspace(model, ws)?;
     let kin = &ws.kin;
     let mut v = 0.0;
     for (i, b) in model.bodies().iter().enumerate() {
         v -= b.mass * gravity.dot(&kin.p_OGk_0[i]);
     }
-    Energy {
+    Ok(Energy {
         kinetic: crate::kinematics::kinetic_energy(model, kin),
         potential: v,
-    }
+    })
 }
 
 /// The power of each force, from the positions and velocities in `ws.kin` and the speeds y.
-pub fn power(model: &Model, y: &[f64], forces: &Forces, ws: &Workspace) -> Power {
+/// Fails for a workspace of another model's size, speeds or τ of the wrong length, and loads
+/// on bodies that do not exist or with values that are not finite.
+pub fn power(
+    model: &Model,
+    y: &[f64],
+    forces: &Forces,
+    ws: &Workspace,
+) -> Result<Power, DynamicsError> {
+    check_workspace(model, ws)?;
+    let names = |i: usize| crate::kinematics::coordinate_names(model)[i].clone();
+    crate::kinematics::check_vector("speeds", y, model.len(), names)?;
+    if !forces.tau.is_empty() {
+        crate::kinematics::check_vector("tau", forces.tau, model.len(), names)?;
+    }
+    validate_loads(model, forces.external)?;
     let kin = &ws.kin;
     let gravity = model
         .bodies()
@@ -63,9 +83,9 @@ pub fn power(model: &Model, y: &[f64], forces: &Forces, ws: &Workspace) -> Power
         let v_p = kin.v_OOk_0[k] + kin.w_0K_0[k].cross(&r);
         external += f.dot(&v_p) + c.dot(&kin.w_0K_0[k]);
     }
-    Power {
+    Ok(Power {
         gravity,
         applied,
         external,
-    }
+    })
 }

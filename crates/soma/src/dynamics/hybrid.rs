@@ -63,7 +63,7 @@ pub fn hybrid_dynamics_aba(
     implicit: Option<&ImplicitDamping>,
     ws: &mut Workspace,
 ) -> Result<(), DynamicsError> {
-    validate(model, cfg, y, forces)?;
+    validate(model, cfg, y, forces, ws)?;
     let n = model.len();
     let names = |i: usize| crate::kinematics::coordinate_names(model)[i].clone();
     crate::kinematics::check_vector("prescribed accelerations", ydot_prescribed, n, names)?;

@@ -67,7 +67,7 @@ pub fn kane(
     forces: &Forces,
     ws: &mut Workspace,
 ) -> Result<KaneEquations, DynamicsError> {
-    validate(model, cfg, y, forces)?;
+    validate(model, cfg, y, forces, ws)?;
     let n = model.len();
     let dof = 3 * n + 3;
     let data = &mut ws.kin;

@@ -128,6 +128,14 @@ pub enum DynamicsError {
     /// Implicit damping terms that cannot be used.
     #[error("implicit damping: {0}")]
     Implicit(&'static str),
+    /// A workspace made for a model with another number of bodies.
+    #[error("the workspace was made for a model of {workspace} bodies, not for this one of {model} (make one with Workspace::new(model))")]
+    Workspace {
+        /// Bodies of the model the workspace was made for.
+        workspace: usize,
+        /// Bodies of the model it was used with.
+        model: usize,
+    },
 }
 
 #[cfg(test)]

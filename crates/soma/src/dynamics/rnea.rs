@@ -27,7 +27,7 @@ pub fn inverse_dynamics<'w>(
     forces: &Forces,
     ws: &'w mut Workspace,
 ) -> Result<&'w [f64], DynamicsError> {
-    validate(model, cfg, y, forces)?;
+    validate(model, cfg, y, forces, ws)?;
     check_vector("speed rates", ydot, model.len(), |i| {
         coordinate_names(model)[i].clone()
     })?;

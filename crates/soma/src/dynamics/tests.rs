@@ -174,7 +174,7 @@ fn kinetic_energy_from_mass_matrix() {
         let yv = DVector::from_column_slice(&y);
         let t_m = 0.5 * yv.dot(&(&mm * &yv));
         crate::kinematics::update_velocities(&m, &y, &mut ws.kin);
-        let e = energy(&m, &DEFAULT_GRAVITY, &ws);
+        let e = energy(&m, &DEFAULT_GRAVITY, &ws).unwrap();
         assert!((t_m - e.kinetic).abs() <= 1e-12 * e.kinetic);
     }
 }
@@ -489,4 +489,101 @@ fn double_pendulum_matches_lagrange() {
     )
     .unwrap_err();
     assert!(matches!(e, DynamicsError::PinnedRootMoving(_)), "{e}");
+}
+
+/// A workspace made for a model of another size is refused by every entry point, both ways
+/// round, with an error naming both sizes (it used to index out of bounds).
+#[test]
+fn a_workspace_of_another_model_is_refused() {
+    let human = male();
+    let trunk = Model::new(
+        crate::model::ModelInfo::default(),
+        human.bodies()[..3].to_vec(),
+    )
+    .unwrap();
+    let mut rng = Lcg(5);
+    for (model, other) in [(&human, &trunk), (&trunk, &human)] {
+        let (cfg, y) = random_state(model, &mut rng);
+        let dof = 3 * model.len() + 3;
+        let ydot = vec![0.0; dof];
+        let f = Forces::default();
+        let mut ws = Workspace::new(other);
+        let want = (other.len(), model.len());
+        let check = |r: Result<(), DynamicsError>, what: &str| match r {
+            Err(DynamicsError::Workspace { workspace, model }) => {
+                assert_eq!((workspace, model), want, "{what}")
+            }
+            other => panic!("{what}: {other:?}"),
+        };
+        check(
+            forward_dynamics_aba(model, &cfg, &y, &f, &mut ws).map(|_| ()),
+            "aba",
+        );
+        check(
+            inverse_dynamics(model, &cfg, &y, &ydot, &f, &mut ws).map(|_| ()),
+            "rnea",
+        );
+        check(mass_matrix_crba(model, &cfg, &mut ws).map(|_| ()), "crba");
+        check(
+            nonlinear_effects(model, &cfg, &y, &f, &mut ws).map(|_| ()),
+            "nonlinear",
+        );
+        check(
+            forward_dynamics_crba(model, &cfg, &y, &f, &mut ws).map(|_| ()),
+            "crba fd",
+        );
+        check(kane(model, &cfg, &y, &f, &mut ws).map(|_| ()), "kane");
+        let fixed = vec![false; model.len() + 1];
+        check(
+            hybrid_dynamics_aba(model, &cfg, &y, &f, &fixed, &ydot, None, &mut ws).map(|_| ()),
+            "hybrid",
+        );
+        check(energy(model, &DEFAULT_GRAVITY, &ws).map(|_| ()), "energy");
+        check(power(model, &y, &f, &ws).map(|_| ()), "power");
+        // The message names both sizes.
+        let e = energy(model, &DEFAULT_GRAVITY, &ws)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(&format!("{} bodies", other.len())), "{e}");
+    }
+}
+
+/// power() checks its speeds, τ and loads like the dynamics do.
+#[test]
+fn power_refuses_bad_input() {
+    let m = male();
+    let mut rng = Lcg(6);
+    let (cfg, y) = random_state(&m, &mut rng);
+    let mut ws = Workspace::new(&m);
+    forward_dynamics_aba(&m, &cfg, &y, &Forces::default(), &mut ws).unwrap();
+    let short = vec![0.0; 10];
+    assert!(matches!(
+        power(&m, &short, &Forces::default(), &ws),
+        Err(DynamicsError::Kinematics(_))
+    ));
+    let tau = vec![0.0; 7];
+    let f = Forces {
+        tau: &tau,
+        ..Default::default()
+    };
+    assert!(matches!(
+        power(&m, &y, &f, &ws),
+        Err(DynamicsError::Kinematics(_))
+    ));
+    let loads = [ExternalLoad {
+        body: 18,
+        p_OkP_K: Vector3::zeros(),
+        force: Vector3::new(0.0, 0.0, 1.0),
+        moment: Vector3::zeros(),
+        frame: LoadFrame::Inertial,
+    }];
+    let f = Forces {
+        external: &loads,
+        ..Default::default()
+    };
+    assert!(matches!(
+        power(&m, &y, &f, &ws),
+        Err(DynamicsError::Load { index: 0, .. })
+    ));
+    assert!(power(&m, &y, &Forces::default(), &ws).is_ok());
 }

@@ -106,13 +106,29 @@ impl Workspace {
     }
 }
 
-/// Check the inputs of an evaluation: lengths, finiteness, rotations, loads.
+/// The workspace was made for a model of this size ([`Workspace::new`]).
+pub(crate) fn check_workspace(model: &Model, ws: &Workspace) -> Result<(), DynamicsError> {
+    let n = model.len();
+    if ws.I.len() == n && ws.kin.S_0K.len() == n && ws.M.nrows() == 3 * n + 3 {
+        Ok(())
+    } else {
+        Err(DynamicsError::Workspace {
+            workspace: ws.I.len(),
+            model: n,
+        })
+    }
+}
+
+/// Check the inputs of an evaluation: the workspace's size, lengths, finiteness, rotations,
+/// loads.
 pub(crate) fn validate(
     model: &Model,
     cfg: &Configuration,
     y: &[f64],
     forces: &Forces,
+    ws: &Workspace,
 ) -> Result<(), DynamicsError> {
+    check_workspace(model, ws)?;
     cfg.validate(model)?;
     let names = |i: usize| crate::kinematics::coordinate_names(model)[i].clone();
     check_vector("speeds", y, model.len(), names)?;
@@ -125,7 +141,15 @@ pub(crate) fn validate(
     if forces.gravity.iter().any(|g| !g.is_finite()) {
         return Err(DynamicsError::Gravity);
     }
-    for (index, l) in forces.external.iter().enumerate() {
+    validate_loads(model, forces.external)
+}
+
+/// Check the external loads: existing bodies, finite values.
+pub(crate) fn validate_loads(
+    model: &Model,
+    external: &[ExternalLoad],
+) -> Result<(), DynamicsError> {
+    for (index, l) in external.iter().enumerate() {
         let problem = if l.body == 0 || l.body > model.len() {
             Some(format!(
                 "body {} does not exist (1..={})",
