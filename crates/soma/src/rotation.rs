@@ -694,7 +694,7 @@ fn decompose_body_fixed(
 
 /// The axis indices (i, j, k) of a sequence's first two axes and the remaining one, and the
 /// sign e = +1 when (i, j, k) is a cyclic permutation of (0, 1, 2), otherwise -1.
-fn axes_and_sign(sequence: Sequence) -> (usize, usize, usize, f64) {
+pub(crate) fn axes_and_sign(sequence: Sequence) -> (usize, usize, usize, f64) {
     let [first, second, _] = sequence.axes();
     let i = first.index();
     let j = second.index();

@@ -37,7 +37,8 @@ pub struct ImplicitDamping<'a> {
     /// Empty: none.
     pub joint: &'a [Matrix3<f64>],
     /// B_k = -∂f_k/∂v_k for each body at index k-1: the damping of the external forces on the
-    /// body with respect to its spatial velocity (ω, v_O1), spatial, in R about O1 (the point of R where O1 is). Empty: none.
+    /// body with respect to its spatial velocity (ω, v_O1), spatial, in R about O1 (the point
+    /// of R where O1 is). Empty: none.
     pub body: &'a [Matrix6<f64>],
 }
 

@@ -18,7 +18,9 @@
 
 use crate::kinematics::Configuration;
 use crate::model::Model;
-use crate::rotation::{tait_bryan_angles_unchecked, Sequence, SINGULARITY_TOLERANCE};
+use crate::rotation::{
+    axes_and_sign, tait_bryan_angles_unchecked, Sequence, SINGULARITY_TOLERANCE,
+};
 use nalgebra::{Matrix3, Vector3};
 
 /// A range-of-motion limit on the three angles of a joint: α, β, γ the rotations about Bj's
@@ -266,13 +268,8 @@ pub(crate) struct LimitArcs {
 
 impl LimitArcs {
     pub(crate) fn new(l: &AngleLimits) -> LimitArcs {
-        let [a1, a2, a3] = l.sequence.axes();
-        let axes = [a1.index(), a2.index(), a3.index()];
-        let e = if (axes[0] + 1) % 3 == axes[1] {
-            1.0
-        } else {
-            -1.0
-        };
+        let (i, j, k, e) = axes_and_sign(l.sequence);
+        let axes = [i, j, k];
         let range = |a: usize| (l.lower[axes[a]], l.upper[axes[a]]);
         LimitArcs {
             axes,
@@ -322,9 +319,8 @@ fn limit_angles(
     need: [bool; 3],
 ) -> ([f64; 3], Matrix3<f64>, Matrix3<f64>) {
     let (theta, cb) = tait_bryan_angles_unchecked(sequence, s, need);
-    let [a1, a2, a3] = sequence.axes();
-    let ax = [a1.index(), a2.index(), a3.index()];
-    let (i, j, k) = (ax[0], ax[1], ax[2]);
+    let (i, j, k, _) = axes_and_sign(sequence);
+    let ax = [i, j, k];
     let sb = s[(i, k)];
     let (sa, ca) = if cb >= SINGULARITY_TOLERANCE {
         (-s[(j, k)] / cb, s[(k, k)] / cb)

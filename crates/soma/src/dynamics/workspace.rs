@@ -440,25 +440,18 @@ pub(crate) fn articulate_joint(
     }
     // Iᵃ = Iᴬ - U D⁻¹ Ũᵀ by columns (the upper triangle from the lower one when symmetric),
     // added to the lower body's.
-    let mut out = [[0.0; 6]; 6];
-    for (c, col) in out.iter_mut().enumerate() {
+    let mut out = Matrix6::zeros();
+    for (c, col) in out.data.0.iter_mut().enumerate() {
         let (x0, x1, x2) = (ut[(c, 0)], ut[(c, 1)], ut[(c, 2)]);
         for r in 0..6 {
             col[r] = a[c][r] - (ud[0][r] * x0 + ud[1][r] * x1 + ud[2][r] * x2);
         }
     }
     if symmetric {
-        for c in 1..6 {
-            for r in 0..c {
-                out[c][r] = out[r][c];
-            }
-        }
+        mirror_lower(&mut out);
     }
-    let ia_j = &mut lower[j].data.0;
-    for (dst, src) in ia_j.iter_mut().zip(out.iter()) {
-        for r in 0..6 {
-            dst[r] += src[r];
-        }
+    for (dst, src) in lower[j].as_mut_slice().iter_mut().zip(out.as_slice()) {
+        *dst += src;
     }
     // pᵃ = pᴬ + Iᵃ c + U D⁻¹ u = pᴬ + Iᴬ c + U D⁻¹ (u - Ũᵀ c).
     let c_i = ws.c[i];

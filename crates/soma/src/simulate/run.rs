@@ -220,12 +220,12 @@ impl Sampler {
                 singular.push(i + 1);
             }
         }
-        for ((j, t), d) in joint_moments
+        for ((j, passive), driver) in joint_moments
             .iter_mut()
             .zip(&sys.tau)
             .zip(&sys.driver_moments)
         {
-            *j = t + d;
+            *j = passive + driver;
         }
         let m = sys.momenta();
         let sample = Sample {

@@ -531,10 +531,11 @@ impl<'a> System<'a> {
                 };
             }
         }
-        // ẋ: the implicit step turns the orientations itself and reads only ẏ.
+        // ẋ: the implicit step turns the orientations itself and reads only ẏ; a sample
+        // without the dynamics reads none of it.
         let yo = 3 + 4 * n;
         dx[yo..].copy_from_slice(&self.ydot);
-        if implicit.is_some() {
+        if implicit.is_some() || !dynamics {
             return if dx[yo..].iter().all(|v| v.is_finite()) {
                 Ok(())
             } else {
