@@ -7,6 +7,7 @@
 pub mod anthropometry;
 pub mod check;
 pub mod dynamics;
+mod fast_math;
 pub mod inertia;
 pub mod inverse_motion;
 pub mod io;

@@ -713,9 +713,17 @@ fn tait_bryan(
 ) -> ([f64; 3], f64) {
     let (i, j, k, e) = axes_and_sign(sequence);
     let r = |row: usize, col: usize| m[(row, col)];
-    let angle = |a: usize, y: f64, x: f64| if need[a] { y.atan2(x) } else { 0.0 };
-    // Row i is [c2 c3, -e c2 s3, e s2] in columns (i, j, k).
-    let cos_middle = r(i, i).hypot(r(i, j));
+    let angle = |a: usize, y: f64, x: f64| {
+        if need[a] {
+            crate::fast_math::atan2(y, x)
+        } else {
+            0.0
+        }
+    };
+    // Row i is [c2 c3, -e c2 s3, e s2] in columns (i, j, k); the entries of a rotation are
+    // at most 1, so the square root of the sum of squares neither overflows nor underflows
+    // where it matters (hypot's care costs more than the rest of the decomposition).
+    let cos_middle = (r(i, i) * r(i, i) + r(i, j) * r(i, j)).sqrt();
     let t2 = angle(1, e * r(i, k), cos_middle);
     let (t1, t3) = if cos_middle >= tolerance {
         (

@@ -91,14 +91,17 @@ pub fn rotation_vector(r: &Matrix3<f64>) -> Vector3<f64> {
     ) * 0.5;
     let s = v.norm();
     let c = 0.5 * (r[(0, 0)] + r[(1, 1)] + r[(2, 2)] - 1.0);
-    let theta = s.atan2(c);
     if s == 0.0 && c > 0.0 {
         return Vector3::zeros();
     }
     if c > -0.9 {
         // sin θ is at least 0.43 of θ here (θ < 2.69 rad): θ / sin θ is well conditioned.
+        // θ = 2 atan(tan(θ/2)) with tan(θ/2) = sin θ / (1 + cos θ), 1 + cos θ > 0.1: the
+        // same digits as atan2(sin θ, cos θ) at half its cost.
+        let theta = 2.0 * (s / (1.0 + c)).atan();
         return v * (theta / s);
     }
+    let theta = s.atan2(c);
     // Near π: the column of the symmetric part with the largest diagonal gives the axis.
     let sym = (r + r.transpose() - Matrix3::identity() * (2.0 * c)) * (0.5 / (1.0 - c));
     let k = (0..3)
@@ -413,7 +416,7 @@ pub(crate) fn passive(
         if p.friction != 0.0 {
             let speed = w.norm();
             let ws = p.friction_speed.max(1e-12);
-            let th = (speed / ws).tanh();
+            let th = crate::fast_math::tanh(speed / ws);
             if speed > 0.0 {
                 m -= w / speed * (p.friction * th);
             }

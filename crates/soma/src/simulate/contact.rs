@@ -104,7 +104,13 @@ pub fn ground_contact(g: &Ground, p: &Vector3<f64>, v: &Vector3<f64>) -> GroundC
         return out;
     }
     out.depth = depth;
-    let spring = g.stiffness * depth.powf(g.exponent);
+    // δ^n; δ √δ for Hertz's n = 1.5 (pow costs ten times as much).
+    let power = if g.exponent == 1.5 {
+        depth * depth.sqrt()
+    } else {
+        depth.powf(g.exponent)
+    };
+    let spring = g.stiffness * power;
     let factor = 1.0 + 1.5 * g.damping * (-v.z);
     let fn_ = spring * factor;
     if fn_ <= 0.0 {
@@ -116,7 +122,7 @@ pub fn ground_contact(g: &Ground, p: &Vector3<f64>, v: &Vector3<f64>) -> GroundC
     let vs = g.slip_speed;
     let s = (v.x * v.x + v.y * v.y).sqrt();
     let mu_n = g.friction * fn_;
-    let th = (s / vs).tanh();
+    let th = crate::fast_math::tanh(s / vs);
     out.force = if s > 0.0 {
         let ft = -Vector3::new(v.x, v.y, 0.0) / s * (mu_n * th);
         Vector3::new(ft.x, ft.y, fn_)

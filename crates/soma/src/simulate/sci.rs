@@ -41,13 +41,6 @@ const POW10: [f64; 23] = [
     1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
 ];
 
-/// "00" "01" ... "99".
-const PAIRS: &[u8; 200] = b"0001020304050607080910111213141516171819\
-2021222324252627282930313233343536373839\
-4041424344454647484950515253545556575859\
-6061626364656667686970717273747576777879\
-8081828384858687888990919293949596979899";
-
 /// a 10^k with one or two correctly rounded operations by exact powers of ten, |k| <= 44.
 fn scale(a: f64, k: i32) -> f64 {
     let j = k.unsigned_abs() as usize;
@@ -57,25 +50,6 @@ fn scale(a: f64, k: i32) -> f64 {
         (false, false) => a / POW10[j],
         (false, true) => a / 1e22 / POW10[j - 22],
     }
-}
-
-/// Write n < 10^8 as 8 digits into b[..8].
-fn eight_digits(b: &mut [u8], n: u32) {
-    let (hi, lo) = (n / 10_000, n % 10_000);
-    for (i, q) in [hi / 100, hi % 100, lo / 100, lo % 100]
-        .into_iter()
-        .enumerate()
-    {
-        let q = 2 * q as usize;
-        b[2 * i] = PAIRS[q];
-        b[2 * i + 1] = PAIRS[q + 1];
-    }
-}
-
-/// Write n < 10^9 as 9 digits into b[..9].
-fn nine_digits(b: &mut [u8], n: u32) {
-    b[0] = b'0' + (n / 100_000_000) as u8;
-    eight_digits(&mut b[1..9], n % 100_000_000);
 }
 
 /// Append v as `{:.9e}` would (e.g. `-2.387933097e-5`, `1.010600000e0`).
@@ -123,29 +97,54 @@ pub(crate) fn push_sci9(out: &mut Vec<u8>, v: f64) {
         // Not reachable by the bound above; kept so that a wrong digit can never be written.
         return fallback_sci(out, v);
     }
-    // '-', d.ddddddddd, 'e', '-', 2 exponent digits; the sign is left out for v > 0.
-    let mut b = [0u8; 17];
-    b[0] = b'-';
-    b[1] = b'0' + (d / 1_000_000_000) as u8;
-    b[2] = b'.';
-    nine_digits(&mut b[3..12], (d % 1_000_000_000) as u32);
-    b[12] = b'e';
-    let mut n = 13;
-    if e10 < 0 {
-        b[13] = b'-';
-        n = 14;
-    }
+    // d.ddddddddd, 'e', '-', up to 2 exponent digits, assembled in a register (16 bytes, the
+    // first character in the lowest byte): written byte by byte into a buffer and then copied
+    // as a whole, the text stalled the store forwarding of every number.
+    let rest = (d % 1_000_000_000) as u32;
+    let mut w = (b'0' as u128 + (d / 1_000_000_000) as u128)
+        | (b'.' as u128) << 8
+        | (b'0' as u128 + (rest / 100_000_000) as u128) << 16
+        | (eight_digits_ascii(rest % 100_000_000) as u128) << 24
+        | (b'e' as u128) << 88;
+    let mut len = 12;
     // |e10| <= 54 here.
-    let x = 2 * (e10.unsigned_abs() as usize).min(99);
-    if x >= 20 {
-        b[n] = PAIRS[x];
-        n += 1;
+    let ae = e10.unsigned_abs().min(99);
+    let (mut exp, mut exp_len) = if ae < 10 {
+        (u32::from(b'0') + ae, 1)
+    } else {
+        (
+            (u32::from(b'0') + ae / 10) | (u32::from(b'0') + ae % 10) << 8,
+            2,
+        )
+    };
+    if e10 < 0 {
+        exp = u32::from(b'-') | exp << 8;
+        exp_len += 1;
     }
-    b[n] = PAIRS[x + 1];
+    w |= (exp as u128) << 96;
+    len += exp_len;
+    if v < 0.0 {
+        w = w << 8 | b'-' as u128;
+        len += 1;
+    }
     // A copy of constant length (no call to memcpy), then the length of the text.
-    let (len, start) = (out.len(), usize::from(v > 0.0));
-    out.extend_from_slice(&b[start..start + 16]);
-    out.truncate(len + n + 1 - start);
+    let at = out.len();
+    out.extend_from_slice(&w.to_le_bytes());
+    out.truncate(at + len);
+}
+
+/// The 8 decimal digits of n < 10^8 as ASCII, the first in the lowest byte, by arithmetic
+/// on lanes of one u64: n = 10^4 hi + lo into two 32-bit lanes, each split by 100 into two
+/// 16-bit lanes, each split by 10 into two bytes. The divisions are multiplications by
+/// reciprocals that are exact on the lanes' ranges (x / 100 = (5243 x) >> 19 for x < 10^4,
+/// x / 10 = (103 x) >> 10 for x < 100), and no lane's product reaches the next lane.
+fn eight_digits_ascii(n: u32) -> u64 {
+    let x = u64::from(n / 10_000) | u64::from(n % 10_000) << 32;
+    let q = ((x * 5243) >> 19) & 0x0000_007F_0000_007F;
+    let y = q | (x - q * 100) << 16;
+    let t = ((y * 103) >> 10) & 0x000F_000F_000F_000F;
+    let z = t | (y - t * 10) << 8;
+    z | 0x3030_3030_3030_3030
 }
 
 fn fallback_sci(out: &mut Vec<u8>, v: f64) {
@@ -189,7 +188,8 @@ pub(crate) fn push_fixed9(out: &mut Vec<u8>, t: f64) {
         n += 1;
     }
     b[n] = b'.';
-    nine_digits(&mut b[n + 1..n + 10], frac);
+    b[n + 1] = b'0' + (frac / 100_000_000) as u8;
+    b[n + 2..n + 10].copy_from_slice(&eight_digits_ascii(frac % 100_000_000).to_le_bytes());
     n += 10;
     out.extend_from_slice(&b[..n]);
 }
@@ -411,6 +411,18 @@ mod tests {
             );
         }
         assert!(rec.0.checked > 100_000, "{}", rec.0.checked);
+    }
+
+    #[test]
+    fn eight_digits_are_those_of_the_standard_format() {
+        // Every 10^8 / 97 th number, the ends, and both sides of each lane's boundaries.
+        let mut text = String::with_capacity(8);
+        let edges = [0, 9, 10, 99, 100, 9_999, 10_000, 99_999_999];
+        for n in (0..100_000_000).step_by(97).chain(edges) {
+            text.clear();
+            let _ = write!(text, "{n:08}");
+            assert_eq!(&eight_digits_ascii(n).to_le_bytes(), text.as_bytes(), "{n}");
+        }
     }
 
     #[test]

@@ -48,7 +48,7 @@ pub fn semi_implicit_euler_step(
         let w_hat = Vector3::new(x[yo + 3 * i + 3], x[yo + 3 * i + 4], x[yo + 3 * i + 5]);
         let w_k: Vector3<f64> = sys.cfg.S_JK[i].transpose() * w_hat;
         let q = UnitQuaternion::new_normalize(Quaternion::new(x[o], x[o + 1], x[o + 2], x[o + 3]));
-        let q_new = q * UnitQuaternion::from_scaled_axis(w_k * h);
+        let q_new = q * exp_half(&(w_k * h));
         x[o] = q_new.w;
         x[o + 1] = q_new.i;
         x[o + 2] = q_new.j;
@@ -58,4 +58,47 @@ pub fn semi_implicit_euler_step(
         return Err(SimError::Diverged { t: t + h });
     }
     Ok(())
+}
+
+/// exp(½ φ) for a rotation vector φ (rad): the unit quaternion (cos(θ/2), sin(θ/2) φ/θ),
+/// θ = |φ|. For θ/2 < 0.05 (every step of a human body under 100 rad/s at 1 ms) by the
+/// series of cos x and sin x / x to x^8, whose first omitted terms are below 3e-20; sin_cos
+/// otherwise.
+fn exp_half(phi: &Vector3<f64>) -> UnitQuaternion<f64> {
+    let half = phi * 0.5;
+    let x2 = half.norm_squared();
+    let (c, sinc) = if x2 < 0.0025 {
+        let c = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0)));
+        let sinc = 1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0)));
+        (c, sinc)
+    } else {
+        let x = x2.sqrt();
+        let (s, c) = x.sin_cos();
+        (c, s / x)
+    };
+    let v = half * sinc;
+    UnitQuaternion::new_unchecked(Quaternion::new(c, v.x, v.y, v.z))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exp_half_is_the_quaternion_of_the_rotation_vector() {
+        // Both branches and the switch between them (θ/2 = 0.05), against nalgebra's
+        // from_scaled_axis (sin_cos of the half angle).
+        let mut r = crate::test_util::Lcg(11);
+        for _ in 0..100 {
+            let axis = Vector3::new(r.next(), r.next(), r.next()).normalize();
+            for theta in [
+                0.0, 1e-12, 1e-6, 1e-3, 0.02, 0.0999, 0.1, 0.1001, 0.5, 2.0, 3.1,
+            ] {
+                let got = exp_half(&(axis * theta));
+                let want = UnitQuaternion::from_scaled_axis(axis * theta);
+                let err = (got.coords - want.coords).norm();
+                assert!(err <= 4e-16, "θ {theta}: error {err:e}");
+            }
+        }
+    }
 }
