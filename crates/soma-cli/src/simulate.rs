@@ -59,6 +59,10 @@ pub fn simulate(
             "semi-implicit-euler (semi-implicit Euler, implicit damping, stiffness), {}",
             fixed(step)
         ),
+        Method::SemiImplicitEulerAdaptive(t) => format!(
+            "semi-implicit-euler-adaptive (semi-implicit Euler, implicit damping, stiffness, step control), rtol {:e}, atol {:e}, steps {} to {} s",
+            t.rtol, t.atol, t.min_step, t.max_step
+        ),
         Method::Dopri5(t) => format!(
             "dopri5 (Dormand-Prince 5(4), adaptive), rtol {:e}, atol {:e}, max step {} s",
             t.rtol, t.atol, t.max_step

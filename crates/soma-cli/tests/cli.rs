@@ -904,6 +904,13 @@ golden!(
     "/tmp/soma-never"
 );
 golden!(
+    err_scenario_step_bounds,
+    "simulate",
+    "scenarios/bad-step-bounds.toml",
+    "--out",
+    "/tmp/soma-never"
+);
+golden!(
     err_scenario_unknown,
     "simulate",
     "no-such-scenario",

@@ -4,7 +4,7 @@
 use super::dop853;
 use super::integrate::{dense, dopri5_attempt, fsal, rk4_step, Attempt, Stages, Tolerances};
 use super::record::{Recorder, Sample};
-use super::semi_implicit::semi_implicit_euler_step;
+use super::semi_implicit::{semi_implicit_euler_step, StepControl};
 use super::system::{state_len, Setup, SimError, System};
 use crate::kinematics::Configuration;
 use crate::model::Model;
@@ -30,6 +30,10 @@ pub enum Method {
         /// The step, s.
         step: f64,
     },
+    /// Semi-implicit Euler with step control ([`super::semi_implicit::StepControl`]): the
+    /// step follows an estimate of each step's local error in the speeds, within
+    /// [min_step, max_step]; one evaluation per step, no step redone.
+    SemiImplicitEulerAdaptive(Tolerances),
 }
 
 /// Time span, output rate and method of a run.
@@ -56,7 +60,7 @@ impl RunSettings {
             Method::Rk4 { step } | Method::SemiImplicitEuler { step } => {
                 Some(fitted_step(step, self.output_rate))
             }
-            Method::Dopri5(_) | Method::Dop853(_) => None,
+            Method::Dopri5(_) | Method::Dop853(_) | Method::SemiImplicitEulerAdaptive(_) => None,
         }
     }
 }
@@ -287,6 +291,37 @@ pub fn run<R: Recorder>(
     let mut t = 0.0;
     let mut next_out = 1usize;
     match settings.method {
+        Method::SemiImplicitEulerAdaptive(tol) => {
+            let yo = len - (3 * n + 3);
+            let mut control = StepControl::new(3 * n + 3, tol);
+            while next_out <= n_out {
+                let to = out_time(next_out);
+                loop {
+                    if stop.load(Ordering::Relaxed) {
+                        return Ok(Outcome::Interrupted { at: last });
+                    }
+                    let (h, ends) = control.next_step(t, to);
+                    evaluations += 1;
+                    if let Err(e) = semi_implicit_euler_step(&mut sys, t, &mut x, h, &mut dx) {
+                        return Ok(Outcome::Failed { at: last, error: e });
+                    }
+                    steps += 1;
+                    control.update(&dx[yo..], &x[yo..], h, ends && h < control.h);
+                    t = if ends { to } else { t + h };
+                    sys.normalize(&mut x);
+                    sys.apply_drivers_to_state(t, &mut x);
+                    if ends {
+                        break;
+                    }
+                }
+                if let Err(e) = sampler.record(&mut sys, t, &x, &mut dx, rec)? {
+                    return Ok(Outcome::Failed { at: last, error: e });
+                }
+                last = t;
+                progress(t);
+                next_out += 1;
+            }
+        }
         Method::Rk4 { step } | Method::SemiImplicitEuler { step } => {
             let implicit = matches!(settings.method, Method::SemiImplicitEuler { .. });
             let (h0, per_out) = fitted_step(step, settings.output_rate);

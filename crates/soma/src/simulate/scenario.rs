@@ -383,30 +383,45 @@ pub fn parse_scenario(
     };
     // Integrator.
     let ri = &raw.integrator;
-    let tolerances = || -> Result<Tolerances, ScenarioError> {
-        Ok(Tolerances {
-            rtol: positive(ri.rtol, 1e-6, "rtol").map_err(|m| fail("integrator.rtol", m))?,
-            atol: positive(ri.atol, 1e-8, "atol").map_err(|m| fail("integrator.atol", m))?,
-            max_step: positive(ri.max_step, 0.01, "max_step")
+    // Defaults (rtol, atol, max_step, min_step).
+    let tolerances = |d: [f64; 4]| -> Result<Tolerances, ScenarioError> {
+        let t = Tolerances {
+            rtol: positive(ri.rtol, d[0], "rtol").map_err(|m| fail("integrator.rtol", m))?,
+            atol: positive(ri.atol, d[1], "atol").map_err(|m| fail("integrator.atol", m))?,
+            max_step: positive(ri.max_step, d[2], "max_step")
                 .map_err(|m| fail("integrator.max_step", m))?,
-            min_step: positive(ri.min_step, 1e-10, "min_step")
+            min_step: positive(ri.min_step, d[3], "min_step")
                 .map_err(|m| fail("integrator.min_step", m))?,
-        })
+        };
+        if t.min_step > t.max_step {
+            return Err(fail(
+                "integrator.min_step",
+                format!(
+                    "min_step {} s is larger than max_step {} s",
+                    t.min_step, t.max_step
+                ),
+            ));
+        }
+        Ok(t)
     };
+    let runge_kutta = [1e-6, 1e-8, 0.01, 1e-10];
     let method = match ri.method.as_deref().unwrap_or("dopri5") {
-        "dopri5" | "dp5" | "adaptive" => Method::Dopri5(tolerances()?),
-        "dop853" => Method::Dop853(tolerances()?),
+        "dopri5" | "dp5" | "adaptive" => Method::Dopri5(tolerances(runge_kutta)?),
+        "dop853" => Method::Dop853(tolerances(runge_kutta)?),
         "rk4" => Method::Rk4 {
             step: positive(ri.step, 1e-3, "step").map_err(|m| fail("integrator.step", m))?,
         },
         "semi-implicit-euler" | "implicit" => Method::SemiImplicitEuler {
             step: positive(ri.step, 1e-3, "step").map_err(|m| fail("integrator.step", m))?,
         },
+        "semi-implicit-euler-adaptive" => {
+            Method::SemiImplicitEulerAdaptive(tolerances([3e-2, 3e-2, 2e-3, 1e-5])?)
+        }
         other => {
             return Err(fail(
                 "integrator.method",
                 format!(
-                    "unknown integrator '{other}' (expected dopri5, dop853, rk4 or semi-implicit-euler)"
+                    "unknown integrator '{other}' (expected dopri5, dop853, rk4, semi-implicit-euler or semi-implicit-euler-adaptive)"
                 ),
             ))
         }

@@ -18,7 +18,19 @@
 //! damping terms, whose time constants on the light segments (hands, feet, the shanks' axial
 //! rotation) are a few tens of microseconds, and the stiff limits and contacts no longer limit
 //! the step's stability; accuracy does (see docs/scenario-format.md).
+//!
+//! Step control ([`StepControl`], the integrator `semi-implicit-euler-adaptive`): the local
+//! error of a step of length h in the speeds is ½ h² ẏ̈ to first order, the difference from a
+//! second-order (trapezoidal) update of the speeds; it is estimated from the change of the
+//! accelerations over the previous step, e ≈ ½ h² |a - a_prev| / h_prev, per speed, scaled by
+//! atol + rtol |y| and taken as the largest over the speeds. The next step is
+//! h · min(2, max(0.2, 0.9 / √e)) within [min_step, max_step]. A step is not redone when its
+//! estimate exceeds 1 (the scheme is stable at any step; the estimate only chooses the next
+//! one), so every step costs one evaluation. The steps shrink where the accelerations change
+//! fast (impacts, a limit taking hold) and grow to max_step where they change slowly; the
+//! error of the smooth phases is then that of a fixed step of max_step.
 
+use super::integrate::Tolerances;
 use super::system::{SimError, System};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
@@ -58,6 +70,73 @@ pub fn semi_implicit_euler_step(
         return Err(SimError::Diverged { t: t + h });
     }
     Ok(())
+}
+
+/// The step control of the adaptive semi-implicit Euler step (see the module): the last
+/// step's accelerations and length, and the proposed next step. Allocated once per run.
+pub(crate) struct StepControl {
+    tol: Tolerances,
+    /// The accelerations ẏ of the last step (its first evaluation), and its length, s.
+    a_prev: Vec<f64>,
+    h_prev: f64,
+    started: bool,
+    /// The proposed next step, s.
+    pub(crate) h: f64,
+}
+
+impl StepControl {
+    /// For `speeds` speeds; the first step is min(1 ms, max_step).
+    pub(crate) fn new(speeds: usize, tol: Tolerances) -> StepControl {
+        StepControl {
+            tol,
+            a_prev: vec![0.0; speeds],
+            h_prev: 0.0,
+            started: false,
+            h: tol.max_step.min(1e-3).max(tol.min_step),
+        }
+    }
+
+    /// After a step of length `h` that took the speeds to `y` with the accelerations `a`:
+    /// the step's error estimate (0 for the first step, which has nothing to compare with),
+    /// and the next proposal. `shortened`: the step was cut to end at an output time; then a
+    /// growth the estimate allows is not taken from the shortened length.
+    pub(crate) fn update(&mut self, a: &[f64], y: &[f64], h: f64, shortened: bool) -> f64 {
+        let mut err: f64 = 0.0;
+        if self.started {
+            let k = 0.5 * h * h / self.h_prev;
+            for ((&al, &pl), &yl) in a.iter().zip(&self.a_prev).zip(y) {
+                // The speed before the step is y - h a.
+                let scale = self.tol.atol + self.tol.rtol * yl.abs().max((yl - h * al).abs());
+                err = err.max(k * (al - pl).abs() / scale);
+            }
+        }
+        self.a_prev.copy_from_slice(a);
+        self.h_prev = h;
+        self.started = true;
+        let factor = if err > 0.0 {
+            (0.9 / err.sqrt()).clamp(0.2, 2.0)
+        } else {
+            2.0
+        };
+        if !shortened || factor < 1.0 {
+            self.h = (h * factor).clamp(self.tol.min_step, self.tol.max_step);
+        }
+        err
+    }
+
+    /// The step to take from t towards the output time `to`, and whether it ends there: the
+    /// proposal, or the rest of the interval when the proposal reaches it, or half the rest
+    /// when the proposal is over half of it (no sliver of a step before the output).
+    pub(crate) fn next_step(&self, t: f64, to: f64) -> (f64, bool) {
+        let rest = to - t;
+        if self.h >= rest * (1.0 - 1e-9) {
+            (rest, true)
+        } else if self.h > 0.5 * rest {
+            (0.5 * rest, false)
+        } else {
+            (self.h, false)
+        }
+    }
 }
 
 /// exp(½ φ) for a rotation vector φ (rad): the unit quaternion (cos(θ/2), sin(θ/2) φ/θ),

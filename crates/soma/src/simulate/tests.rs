@@ -627,3 +627,92 @@ fn samples_carry_rates_only_when_asked() {
     assert_eq!(with.0.energy, without.0.energy);
     assert!(with.0.contacts.iter().flatten().any(|c| c.depth > 0.0));
 }
+
+/// The step control of the adaptive semi-implicit Euler at (rtol = atol = `tol`).
+fn adaptive(tol: f64, max_step: f64) -> Method {
+    Method::SemiImplicitEulerAdaptive(Tolerances {
+        rtol: tol,
+        atol: tol,
+        max_step,
+        min_step: 1e-5,
+    })
+}
+
+#[test]
+fn quiet_standing_carries_the_weight_semi_implicit_adaptive() {
+    quiet_standing(adaptive(3e-2, 2e-3));
+}
+
+#[test]
+fn adaptive_semi_implicit_euler_converges_as_the_tolerance_tightens() {
+    // The built-in fall through its landing (1.3 s), against semi-implicit Euler at a fixed
+    // 0.125 ms: tightening the tolerance and max_step together takes more steps and comes
+    // closer, and every step is one evaluation. (The estimate is of the speeds' local error,
+    // which the impacts make; in the smooth phases the steps sit at max_step, whose
+    // first-order error in the positions the tolerance does not see.)
+    let sc = load_scenario("fall").unwrap();
+    let y0 = vec![0.0; 54];
+    let run_with = |method: Method| {
+        simulate(
+            &sc.model,
+            &sc.setup,
+            &sc.initial.configuration,
+            &y0,
+            1.3,
+            100.0,
+            method,
+        )
+    };
+    let (reference, _) = run_with(Method::SemiImplicitEuler { step: 1.25e-4 });
+    let error = |mem: &Memory| {
+        (0..reference.t.len())
+            .map(|i| (mem.mass_center[i] - reference.mass_center[i]).norm())
+            .fold(0.0, f64::max)
+    };
+    let mut last = (f64::INFINITY, 0usize);
+    for (tol, max_step) in [(1e-1, 2e-3), (1e-2, 1e-3), (1e-3, 5e-4)] {
+        let (mem, out) = run_with(adaptive(tol, max_step));
+        let Outcome::Completed { evaluations, steps } = out else {
+            panic!("{out:?}")
+        };
+        assert_eq!(evaluations, steps);
+        let e = error(&mem);
+        assert!(
+            e < last.0 && steps > last.1,
+            "tolerance {tol}: {steps} steps, mass centre {e} m from the reference (before: {last:?})"
+        );
+        last = (e, steps);
+    }
+    // Measured: 17.1, 14.4 and 5.1 mm in 727, 1629 and 4032 steps; fixed steps of 2, 1 and
+    // 0.5 ms give 16.2, 13.1 and 4.0 mm (the landing at 0.9 s makes the mass centre's path
+    // sensitive: these are mostly its last 0.4 s).
+    assert!(last.0 < 6e-3, "{last:?}");
+}
+
+#[test]
+fn adaptive_semi_implicit_euler_keeps_its_step_bounds_and_output_times() {
+    // A free fall in zero gravity changes no acceleration: every step grows to max_step.
+    // The outputs still fall on the output times, and a short max_step takes as many steps
+    // as a fixed step of its length.
+    let m = male();
+    let mut s = setup(&m);
+    s.gravity = Vector3::zeros();
+    let cfg = Configuration::reference(&m);
+    let (mem, out) = simulate(
+        &m,
+        &s,
+        &cfg,
+        &vec![0.0; 54],
+        0.5,
+        100.0,
+        adaptive(1e-2, 2e-3),
+    );
+    // 1 ms, then 2 ms steps: 5 per output interval after the first.
+    let Outcome::Completed { steps, .. } = out else {
+        panic!("{out:?}")
+    };
+    assert_eq!(steps, 6 + 49 * 5, "{steps}");
+    for (i, t) in mem.t.iter().enumerate() {
+        assert!((t - i as f64 * 0.01).abs() < 1e-12, "sample {i} at {t}");
+    }
+}
