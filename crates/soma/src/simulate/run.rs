@@ -4,7 +4,7 @@
 use super::dop853;
 use super::integrate::{dense, dopri5_attempt, fsal, rk4_step, Attempt, Stages, Tolerances};
 use super::record::{Recorder, Sample};
-use super::semi_implicit::{semi_implicit_euler_step, StepControl};
+use super::semi_implicit::{advance, StepControl};
 use super::system::{state_len, Setup, SimError, System};
 use crate::kinematics::Configuration;
 use crate::model::Model;
@@ -199,16 +199,48 @@ impl Sampler {
         dx: &mut [f64],
         rec: &mut R,
     ) -> Result<Result<(), SimError>, R::Error> {
-        let Sampler {
-            rates,
-            q,
-            singular,
-            joint_moments,
-        } = self;
-        let with_rates = match sys.observe(t, x, *rates, dx) {
+        let with_rates = match sys.observe(t, x, self.rates, dx) {
             Ok(w) => w,
             Err(e) => return Ok(Err(e)),
         };
+        self.emit(sys, t, x, with_rates, rec)
+    }
+
+    /// Whether a sample can be read off the evaluation of an implicit step at its state
+    /// ([`Sampler::emit_evaluated`]): the recorder needs no ẏ and nothing is driven, so that
+    /// the sample has no part that depends on the dynamics.
+    fn can_reuse(&self, sys: &System) -> bool {
+        !self.rates && !sys.any_driven()
+    }
+
+    /// Hand the recorder the sample of state `x` at `t` from the evaluation `sys` holds,
+    /// that of the implicit step from (t, x) ([`System::rhs_implicit`]), without evaluating
+    /// again: its moments (before the step's -h K ŷ), contacts, energy and momentum are those
+    /// of that state. Only when [`Sampler::can_reuse`].
+    fn emit_evaluated<R: Recorder>(
+        &mut self,
+        sys: &mut System,
+        t: f64,
+        x: &[f64],
+        rec: &mut R,
+    ) -> Result<Result<(), SimError>, R::Error> {
+        self.emit(sys, t, x, false, rec)
+    }
+
+    fn emit<R: Recorder>(
+        &mut self,
+        sys: &mut System,
+        t: f64,
+        x: &[f64],
+        with_rates: bool,
+        rec: &mut R,
+    ) -> Result<Result<(), SimError>, R::Error> {
+        let Sampler {
+            q,
+            singular,
+            joint_moments,
+            ..
+        } = self;
         let n = sys.model.len();
         q[0..3].copy_from_slice(&x[0..3]);
         singular.clear();
@@ -249,6 +281,61 @@ impl Sampler {
         rec.record(&sample)?;
         Ok(Ok(()))
     }
+}
+
+/// A semi-implicit Euler step from (t, x) that first hands the recorder the sample of (t, x)
+/// when one is `pending`, read off the step's own evaluation ([`Sampler::emit_evaluated`]);
+/// if that evaluation fails, the sample comes from an explicit one, so that the results keep
+/// it. `last` and `progress` follow the samples recorded.
+#[allow(clippy::too_many_arguments)]
+fn implicit_step<R: Recorder>(
+    sampler: &mut Sampler,
+    sys: &mut System,
+    t: f64,
+    x: &mut [f64],
+    h: f64,
+    dx: &mut [f64],
+    rec: &mut R,
+    pending: &mut bool,
+    last: &mut f64,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Result<(), SimError>, R::Error> {
+    if let Err(e) = sys.rhs_implicit(t, x, h, dx) {
+        settle(sampler, sys, t, x, dx, rec, pending, last, progress)?;
+        return Ok(Err(e));
+    }
+    if *pending {
+        *pending = false;
+        if let Err(e) = sampler.emit_evaluated(sys, t, x, rec)? {
+            return Ok(Err(e));
+        }
+        *last = t;
+        progress(t);
+    }
+    Ok(advance(sys, t, x, h, dx))
+}
+
+/// Record a `pending` sample of (t, x) by an explicit evaluation (before the run ends early).
+#[allow(clippy::too_many_arguments)]
+fn settle<R: Recorder>(
+    sampler: &mut Sampler,
+    sys: &mut System,
+    t: f64,
+    x: &[f64],
+    dx: &mut [f64],
+    rec: &mut R,
+    pending: &mut bool,
+    last: &mut f64,
+    progress: &mut dyn FnMut(f64),
+) -> Result<(), R::Error> {
+    if *pending {
+        *pending = false;
+        if sampler.record(sys, t, x, dx, rec)?.is_ok() {
+            *last = t;
+            progress(t);
+        }
+    }
+    Ok(())
 }
 
 /// Simulate `model` under `setup` from (cfg0, y0) at t = 0. `stop` ends the run early with a
@@ -294,15 +381,39 @@ pub fn run<R: Recorder>(
         Method::SemiImplicitEulerAdaptive(tol) => {
             let yo = len - (3 * n + 3);
             let mut control = StepControl::new(3 * n + 3, tol);
+            let mut pending = false;
             while next_out <= n_out {
                 let to = out_time(next_out);
                 loop {
                     if stop.load(Ordering::Relaxed) {
+                        settle(
+                            &mut sampler,
+                            &mut sys,
+                            t,
+                            &x,
+                            &mut dx,
+                            rec,
+                            &mut pending,
+                            &mut last,
+                            progress,
+                        )?;
                         return Ok(Outcome::Interrupted { at: last });
                     }
                     let (h, ends) = control.next_step(t, to);
                     evaluations += 1;
-                    if let Err(e) = semi_implicit_euler_step(&mut sys, t, &mut x, h, &mut dx) {
+                    let stepped = implicit_step(
+                        &mut sampler,
+                        &mut sys,
+                        t,
+                        &mut x,
+                        h,
+                        &mut dx,
+                        rec,
+                        &mut pending,
+                        &mut last,
+                        progress,
+                    )?;
+                    if let Err(e) = stepped {
                         return Ok(Outcome::Failed { at: last, error: e });
                     }
                     steps += 1;
@@ -314,11 +425,15 @@ pub fn run<R: Recorder>(
                         break;
                     }
                 }
-                if let Err(e) = sampler.record(&mut sys, t, &x, &mut dx, rec)? {
+                if next_out < n_out && sampler.can_reuse(&sys) {
+                    // Recorded from the next step's evaluation, at this state.
+                    pending = true;
+                } else if let Err(e) = sampler.record(&mut sys, t, &x, &mut dx, rec)? {
                     return Ok(Outcome::Failed { at: last, error: e });
+                } else {
+                    last = t;
+                    progress(t);
                 }
-                last = t;
-                progress(t);
                 next_out += 1;
             }
         }
@@ -326,6 +441,7 @@ pub fn run<R: Recorder>(
             let implicit = matches!(settings.method, Method::SemiImplicitEuler { .. });
             let (h0, per_out) = fitted_step(step, settings.output_rate);
             let total = ((settings.duration / h0) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
+            let mut pending = false;
             for i in 0..total {
                 // The last step ends at the duration.
                 let last_step = i + 1 == total;
@@ -335,11 +451,33 @@ pub fn run<R: Recorder>(
                     h0
                 };
                 if stop.load(Ordering::Relaxed) {
+                    settle(
+                        &mut sampler,
+                        &mut sys,
+                        t,
+                        &x,
+                        &mut dx,
+                        rec,
+                        &mut pending,
+                        &mut last,
+                        progress,
+                    )?;
                     return Ok(Outcome::Interrupted { at: last });
                 }
                 let stepped = if implicit {
                     evaluations += 1;
-                    semi_implicit_euler_step(&mut sys, t, &mut x, h, &mut dx)
+                    implicit_step(
+                        &mut sampler,
+                        &mut sys,
+                        t,
+                        &mut x,
+                        h,
+                        &mut dx,
+                        rec,
+                        &mut pending,
+                        &mut last,
+                        progress,
+                    )?
                 } else {
                     let mut f = |tt: f64, xx: &[f64], d: &mut [f64]| {
                         evaluations += 1;
@@ -359,11 +497,15 @@ pub fn run<R: Recorder>(
                 sys.normalize(&mut x);
                 sys.apply_drivers_to_state(t, &mut x);
                 if (i + 1) % per_out == 0 || last_step {
-                    if let Err(e) = sampler.record(&mut sys, t, &x, &mut dx, rec)? {
+                    if implicit && !last_step && sampler.can_reuse(&sys) {
+                        // Recorded from the next step's evaluation, at this state.
+                        pending = true;
+                    } else if let Err(e) = sampler.record(&mut sys, t, &x, &mut dx, rec)? {
                         return Ok(Outcome::Failed { at: last, error: e });
+                    } else {
+                        last = t;
+                        progress(t);
                     }
-                    last = t;
-                    progress(t);
                 }
             }
         }
@@ -490,10 +632,13 @@ mod tests {
     #[test]
     fn samples_without_rates_are_those_of_the_explicit_evaluation() {
         // Every built-in scenario (short), with every integrator: the samples of a recorder
-        // that needs no rates equal, bit for bit, those taken after a full evaluation.
+        // that needs no rates equal, bit for bit, those taken after a full evaluation (with
+        // the implicit steps and nothing driven, they are read off the next step's
+        // evaluation).
         let methods = [
             None,
             Some(Method::Rk4 { step: 1e-4 }),
+            Some(Method::SemiImplicitEuler { step: 1e-3 }),
             Some(Method::Dopri5(Tolerances {
                 rtol: 1e-6,
                 atol: 1e-8,
@@ -535,5 +680,52 @@ mod tests {
             }
         }
         assert!(observed >= 6, "{observed}");
+    }
+
+    #[test]
+    fn an_interrupted_implicit_run_keeps_every_sample_up_to_its_stop() {
+        // The samples of the implicit steps are recorded from the next step's evaluation (a
+        // stop seen while one is pending records it by an explicit evaluation first): the
+        // interrupted run's samples are those of the uninterrupted run up to the time it
+        // names.
+        let (sc, y0) = crate::test_util::builtin_scenario("fall");
+        for method in [sc.settings.method, Method::SemiImplicitEuler { step: 1e-3 }] {
+            let settings = RunSettings {
+                duration: 0.3,
+                method,
+                ..sc.settings
+            };
+            let go = |stop_at: f64| {
+                let mut rec = Memory::default();
+                let stop = AtomicBool::new(false);
+                let outcome = run(
+                    &sc.model,
+                    &sc.setup,
+                    &sc.initial.configuration,
+                    &y0,
+                    &settings,
+                    &mut rec,
+                    &stop,
+                    &mut |t| {
+                        if t >= stop_at {
+                            stop.store(true, Ordering::Relaxed);
+                        }
+                    },
+                )
+                .unwrap();
+                (outcome, rec)
+            };
+            let (_, full) = go(f64::INFINITY);
+            let (outcome, part) = go(0.1);
+            let Outcome::Interrupted { at } = outcome else {
+                panic!("{outcome:?}")
+            };
+            assert_eq!(part.t.last(), Some(&at), "{method:?}");
+            assert!((0.1..=0.11).contains(&at), "{method:?}: stopped at {at}");
+            let k = part.t.len();
+            assert_eq!(part.t[..], full.t[..k]);
+            assert_eq!(part.q[..], full.q[..k]);
+            assert_eq!(part.energy[..], full.energy[..k]);
+        }
     }
 }

@@ -44,6 +44,18 @@ pub fn semi_implicit_euler_step(
     dx: &mut [f64],
 ) -> Result<(), SimError> {
     sys.rhs_implicit(t, x, h, dx)?;
+    advance(sys, t, x, h, dx)
+}
+
+/// The rest of [`semi_implicit_euler_step`] once `dx` holds the implicit accelerations
+/// ([`System::rhs_implicit`] at (t, x) and h): the new speeds, O1 and orientations, in place.
+pub(crate) fn advance(
+    sys: &System,
+    t: f64,
+    x: &mut [f64],
+    h: f64,
+    dx: &[f64],
+) -> Result<(), SimError> {
     let n = sys.model.len();
     let yo = 3 + 4 * n;
     // y⁺ = y + h a.

@@ -147,7 +147,12 @@ pub struct System<'a> {
     pub(crate) cfg: Configuration,
     pub(crate) y: Vec<f64>,
     pub(crate) ydot: Vec<f64>,
+    /// The passive joint moments at the evaluated state (N m, N; the generalized forces of
+    /// the speeds).
     pub(crate) tau: Vec<f64>,
+    /// The moments an implicit step's dynamics take: τ - h K ŷ (the springs at the end of the
+    /// step, linearized).
+    tau_step: Vec<f64>,
     pub(crate) driver_moments: Vec<f64>,
     pub(crate) loads: Vec<ExternalLoad>,
     pub(crate) contacts: Vec<ContactSample>,
@@ -194,6 +199,7 @@ impl<'a> System<'a> {
             y: vec![0.0; dof],
             ydot: vec![0.0; dof],
             tau: vec![0.0; dof],
+            tau_step: vec![0.0; dof],
             driver_moments: vec![0.0; dof],
             loads: Vec::with_capacity(setup.loads.len() + setup.contacts.len()),
             contacts: setup
@@ -341,9 +347,14 @@ impl<'a> System<'a> {
         rates: bool,
         dx: &mut [f64],
     ) -> Result<bool, SimError> {
-        let dynamics = rates || self.driven.iter().any(|&d| d);
+        let dynamics = rates || self.any_driven();
         self.eval(t, x, None, dynamics, dx)?;
         Ok(dynamics)
+    }
+
+    /// Whether any coordinate is driven (a pinned root counts).
+    pub(crate) fn any_driven(&self) -> bool {
+        self.driven.iter().any(|&d| d)
     }
 
     /// Like [`System::rhs`], but the ẏ part of `dx` is the acceleration a of a linearly
@@ -426,12 +437,14 @@ impl<'a> System<'a> {
                 Some(&mut self.joint_stiffness),
             );
             // The springs at the end of the step, linearized: τ(q⁺) ≈ τ - h K ŷ⁺ with
-            // ŷ⁺ = ŷ + h a, so -h K ŷ joins τ and h K joins the damping C.
+            // ŷ⁺ = ŷ + h a, so -h K ŷ joins τ (in `tau_step`: `tau` stays the moments at
+            // this state) and h K joins the damping C.
+            self.tau_step.copy_from_slice(&self.tau);
             for (i, k) in self.joint_stiffness.iter().enumerate() {
                 let w = Vector3::new(self.y[3 * i + 3], self.y[3 * i + 4], self.y[3 * i + 5]);
                 let dt = k * w * h;
                 for m in 0..3 {
-                    self.tau[3 * i + 3 + m] -= dt[m];
+                    self.tau_step[3 * i + 3 + m] -= dt[m];
                 }
                 self.joint_damping[i] += k * h;
             }
@@ -493,9 +506,14 @@ impl<'a> System<'a> {
                 });
             }
         }
+        let tau_dynamics = if implicit.is_some() {
+            &self.tau_step
+        } else {
+            &self.tau
+        };
         let forces = Forces {
             gravity: self.setup.gravity,
-            tau: &self.tau,
+            tau: tau_dynamics,
             external: &self.loads,
         };
         let at = |source| SimError::Dynamics { t, source };
@@ -525,7 +543,7 @@ impl<'a> System<'a> {
             self.ydot.copy_from_slice(self.ws.ydot.as_slice());
             for l in 0..dof {
                 self.driver_moments[l] = if self.driven[l] {
-                    self.ws.tau[l] - self.tau[l]
+                    self.ws.tau[l] - tau_dynamics[l]
                 } else {
                     0.0
                 };
