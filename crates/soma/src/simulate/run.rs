@@ -177,6 +177,10 @@ struct Sampler {
     singular: Vec<usize>,
     /// Passive plus driver moments.
     joint_moments: Vec<f64>,
+    /// A sample of the current state waits for the next implicit step's evaluation.
+    pending: bool,
+    /// The time of the last sample recorded, s.
+    last: f64,
 }
 
 impl Sampler {
@@ -187,6 +191,8 @@ impl Sampler {
             q: vec![0.0; 3 * n + 3],
             singular: Vec::with_capacity(n),
             joint_moments: vec![0.0; 3 * n + 3],
+            pending: false,
+            last: 0.0,
         }
     }
 
@@ -283,59 +289,57 @@ impl Sampler {
     }
 }
 
-/// A semi-implicit Euler step from (t, x) that first hands the recorder the sample of (t, x)
-/// when one is `pending`, read off the step's own evaluation ([`Sampler::emit_evaluated`]);
-/// if that evaluation fails, the sample comes from an explicit one, so that the results keep
-/// it. `last` and `progress` follow the samples recorded.
-#[allow(clippy::too_many_arguments)]
-fn implicit_step<R: Recorder>(
-    sampler: &mut Sampler,
-    sys: &mut System,
-    t: f64,
-    x: &mut [f64],
-    h: f64,
-    dx: &mut [f64],
-    rec: &mut R,
-    pending: &mut bool,
-    last: &mut f64,
-    progress: &mut dyn FnMut(f64),
-) -> Result<Result<(), SimError>, R::Error> {
-    if let Err(e) = sys.rhs_implicit(t, x, h, dx) {
-        settle(sampler, sys, t, x, dx, rec, pending, last, progress)?;
-        return Ok(Err(e));
-    }
-    if *pending {
-        *pending = false;
-        if let Err(e) = sampler.emit_evaluated(sys, t, x, rec)? {
+impl Sampler {
+    /// A semi-implicit Euler step from (t, x) that first hands the recorder the sample of
+    /// (t, x) when one is pending, read off the step's own evaluation
+    /// ([`Sampler::emit_evaluated`]); if that evaluation fails, the sample comes from an
+    /// explicit one, so that the results keep it. `progress` follows the samples recorded.
+    #[allow(clippy::too_many_arguments)]
+    fn implicit_step<R: Recorder>(
+        &mut self,
+        sys: &mut System,
+        t: f64,
+        x: &mut [f64],
+        h: f64,
+        dx: &mut [f64],
+        rec: &mut R,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<Result<(), SimError>, R::Error> {
+        if let Err(e) = sys.rhs_implicit(t, x, h, dx) {
+            self.settle(sys, t, x, dx, rec, progress)?;
             return Ok(Err(e));
         }
-        *last = t;
-        progress(t);
-    }
-    Ok(advance(sys, t, x, h, dx))
-}
-
-/// Record a `pending` sample of (t, x) by an explicit evaluation (before the run ends early).
-#[allow(clippy::too_many_arguments)]
-fn settle<R: Recorder>(
-    sampler: &mut Sampler,
-    sys: &mut System,
-    t: f64,
-    x: &[f64],
-    dx: &mut [f64],
-    rec: &mut R,
-    pending: &mut bool,
-    last: &mut f64,
-    progress: &mut dyn FnMut(f64),
-) -> Result<(), R::Error> {
-    if *pending {
-        *pending = false;
-        if sampler.record(sys, t, x, dx, rec)?.is_ok() {
-            *last = t;
+        if self.pending {
+            self.pending = false;
+            if let Err(e) = self.emit_evaluated(sys, t, x, rec)? {
+                return Ok(Err(e));
+            }
+            self.last = t;
             progress(t);
         }
+        Ok(advance(sys, t, x, h, dx))
     }
-    Ok(())
+
+    /// Record a pending sample of (t, x) by an explicit evaluation (before the run ends
+    /// early).
+    fn settle<R: Recorder>(
+        &mut self,
+        sys: &mut System,
+        t: f64,
+        x: &[f64],
+        dx: &mut [f64],
+        rec: &mut R,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<(), R::Error> {
+        if self.pending {
+            self.pending = false;
+            if self.record(sys, t, x, dx, rec)?.is_ok() {
+                self.last = t;
+                progress(t);
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Simulate `model` under `setup` from (cfg0, y0) at t = 0. `stop` ends the run early with a
@@ -369,7 +373,6 @@ pub fn run<R: Recorder>(
     let out_time = |i: usize| (i as f64 * dt_out).min(settings.duration);
     let mut evaluations = 0usize;
     let mut steps = 0usize;
-    let mut last = 0.0;
     if let Err(e) = sampler.record(&mut sys, 0.0, &x, &mut dx, rec)? {
         return Ok(Outcome::Failed { at: 0.0, error: e });
     }
@@ -381,40 +384,22 @@ pub fn run<R: Recorder>(
         Method::SemiImplicitEulerAdaptive(tol) => {
             let yo = len - (3 * n + 3);
             let mut control = StepControl::new(3 * n + 3, tol);
-            let mut pending = false;
             while next_out <= n_out {
                 let to = out_time(next_out);
                 loop {
                     if stop.load(Ordering::Relaxed) {
-                        settle(
-                            &mut sampler,
-                            &mut sys,
-                            t,
-                            &x,
-                            &mut dx,
-                            rec,
-                            &mut pending,
-                            &mut last,
-                            progress,
-                        )?;
-                        return Ok(Outcome::Interrupted { at: last });
+                        sampler.settle(&mut sys, t, &x, &mut dx, rec, progress)?;
+                        return Ok(Outcome::Interrupted { at: sampler.last });
                     }
                     let (h, ends) = control.next_step(t, to);
                     evaluations += 1;
-                    let stepped = implicit_step(
-                        &mut sampler,
-                        &mut sys,
-                        t,
-                        &mut x,
-                        h,
-                        &mut dx,
-                        rec,
-                        &mut pending,
-                        &mut last,
-                        progress,
-                    )?;
+                    let stepped =
+                        sampler.implicit_step(&mut sys, t, &mut x, h, &mut dx, rec, progress)?;
                     if let Err(e) = stepped {
-                        return Ok(Outcome::Failed { at: last, error: e });
+                        return Ok(Outcome::Failed {
+                            at: sampler.last,
+                            error: e,
+                        });
                     }
                     steps += 1;
                     control.update(&dx[yo..], &x[yo..], h, ends && h < control.h);
@@ -427,11 +412,14 @@ pub fn run<R: Recorder>(
                 }
                 if next_out < n_out && sampler.can_reuse(&sys) {
                     // Recorded from the next step's evaluation, at this state.
-                    pending = true;
+                    sampler.pending = true;
                 } else if let Err(e) = sampler.record(&mut sys, t, &x, &mut dx, rec)? {
-                    return Ok(Outcome::Failed { at: last, error: e });
+                    return Ok(Outcome::Failed {
+                        at: sampler.last,
+                        error: e,
+                    });
                 } else {
-                    last = t;
+                    sampler.last = t;
                     progress(t);
                 }
                 next_out += 1;
@@ -441,7 +429,6 @@ pub fn run<R: Recorder>(
             let implicit = matches!(settings.method, Method::SemiImplicitEuler { .. });
             let (h0, per_out) = fitted_step(step, settings.output_rate);
             let total = ((settings.duration / h0) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
-            let mut pending = false;
             for i in 0..total {
                 // The last step ends at the duration.
                 let last_step = i + 1 == total;
@@ -451,33 +438,12 @@ pub fn run<R: Recorder>(
                     h0
                 };
                 if stop.load(Ordering::Relaxed) {
-                    settle(
-                        &mut sampler,
-                        &mut sys,
-                        t,
-                        &x,
-                        &mut dx,
-                        rec,
-                        &mut pending,
-                        &mut last,
-                        progress,
-                    )?;
-                    return Ok(Outcome::Interrupted { at: last });
+                    sampler.settle(&mut sys, t, &x, &mut dx, rec, progress)?;
+                    return Ok(Outcome::Interrupted { at: sampler.last });
                 }
                 let stepped = if implicit {
                     evaluations += 1;
-                    implicit_step(
-                        &mut sampler,
-                        &mut sys,
-                        t,
-                        &mut x,
-                        h,
-                        &mut dx,
-                        rec,
-                        &mut pending,
-                        &mut last,
-                        progress,
-                    )?
+                    sampler.implicit_step(&mut sys, t, &mut x, h, &mut dx, rec, progress)?
                 } else {
                     let mut f = |tt: f64, xx: &[f64], d: &mut [f64]| {
                         evaluations += 1;
@@ -486,7 +452,10 @@ pub fn run<R: Recorder>(
                     rk4_step(&mut f, t, &mut x, h, &mut stages)
                 };
                 if let Err(e) = stepped {
-                    return Ok(Outcome::Failed { at: last, error: e });
+                    return Ok(Outcome::Failed {
+                        at: sampler.last,
+                        error: e,
+                    });
                 }
                 steps += 1;
                 t = if last_step {
@@ -499,11 +468,14 @@ pub fn run<R: Recorder>(
                 if (i + 1) % per_out == 0 || last_step {
                     if implicit && !last_step && sampler.can_reuse(&sys) {
                         // Recorded from the next step's evaluation, at this state.
-                        pending = true;
+                        sampler.pending = true;
                     } else if let Err(e) = sampler.record(&mut sys, t, &x, &mut dx, rec)? {
-                        return Ok(Outcome::Failed { at: last, error: e });
+                        return Ok(Outcome::Failed {
+                            at: sampler.last,
+                            error: e,
+                        });
                     } else {
-                        last = t;
+                        sampler.last = t;
                         progress(t);
                     }
                 }
@@ -521,7 +493,7 @@ pub fn run<R: Recorder>(
             evaluations += 1;
             while t < settings.duration && next_out <= n_out {
                 if stop.load(Ordering::Relaxed) {
-                    return Ok(Outcome::Interrupted { at: last });
+                    return Ok(Outcome::Interrupted { at: sampler.last });
                 }
                 h = h.min(settings.duration - t);
                 let mut f = |tt: f64, xx: &[f64], d: &mut [f64]| {
@@ -534,7 +506,7 @@ pub fn run<R: Recorder>(
                         // A failed stage (e.g. NaN): shrink the step and retry.
                         if h * 0.25 < tol.min_step {
                             return Ok(Outcome::Failed {
-                                at: last,
+                                at: sampler.last,
                                 error: SimError::Stalled {
                                     t,
                                     h,
@@ -558,7 +530,10 @@ pub fn run<R: Recorder>(
                             sys.rhs(tt, xx, d)
                         };
                         if let Err(e) = pair.prepare_dense(&mut f, t, &x, h) {
-                            return Ok(Outcome::Failed { at: last, error: e });
+                            return Ok(Outcome::Failed {
+                                at: sampler.last,
+                                error: e,
+                            });
                         }
                     }
                     while due(next_out) {
@@ -568,9 +543,12 @@ pub fn run<R: Recorder>(
                         sys.normalize(&mut out);
                         sys.apply_drivers_to_state(to, &mut out);
                         if let Err(e) = sampler.record(&mut sys, to, &out, &mut dx, rec)? {
-                            return Ok(Outcome::Failed { at: last, error: e });
+                            return Ok(Outcome::Failed {
+                                at: sampler.last,
+                                error: e,
+                            });
                         }
-                        last = to;
+                        sampler.last = to;
                         progress(to);
                         next_out += 1;
                     }
@@ -585,14 +563,17 @@ pub fn run<R: Recorder>(
                     if sys.normalize_if_drifted(&mut x, 1e-9) {
                         evaluations += 1;
                         if let Err(e) = sys.rhs(t, &x, pair.k0_mut()) {
-                            return Ok(Outcome::Failed { at: last, error: e });
+                            return Ok(Outcome::Failed {
+                                at: sampler.last,
+                                error: e,
+                            });
                         }
                     } else {
                         pair.fsal();
                     }
                 } else if a.next_h < tol.min_step {
                     return Ok(Outcome::Failed {
-                        at: last,
+                        at: sampler.last,
                         error: SimError::StepTooSmall {
                             t,
                             h: a.next_h,
