@@ -377,11 +377,31 @@ pub fn parse_model(
             with_file(err)
         })?,
     };
-    let lines = match syntax {
-        Syntax::Toml => toml_lines(text),
-        Syntax::Json => json_lines(text, raw.body.len()),
+    let lines = LazyLines {
+        text,
+        syntax,
+        bodies: raw.body.len(),
+        cell: std::cell::OnceCell::new(),
     };
     build(raw, &lines).map_err(|e| with_file(*e.0))
+}
+
+/// The [`Lines`] of a text, found only when an error needs them (a second pass over the
+/// text, which would cost as much as the parse itself on every valid file).
+struct LazyLines<'a> {
+    text: &'a str,
+    syntax: Syntax,
+    bodies: usize,
+    cell: std::cell::OnceCell<Lines>,
+}
+
+impl LazyLines<'_> {
+    fn get(&self) -> &Lines {
+        self.cell.get_or_init(|| match self.syntax {
+            Syntax::Toml => toml_lines(self.text),
+            Syntax::Json => json_lines(self.text, self.bodies),
+        })
+    }
 }
 
 /// Read and parse a model file; TOML unless the name ends in `.json`.
@@ -404,13 +424,13 @@ fn unit_error(e: UnitError, line: Option<usize>) -> FileErrorDetail {
     }
 }
 
-fn build(raw: RawModel, lines: &Lines) -> Result<Model, ModelFileError> {
+fn build(raw: RawModel, lines: &LazyLines) -> Result<Model, ModelFileError> {
     if let Some(f) = &raw.format {
         if f != FORMAT_TAG {
             return Err(FileErrorDetail::new(FileErrorKind::Format(f.clone())).into());
         }
     }
-    let uline = |k: &str| lines.units.get(k).copied();
+    let uline = |k: &str| lines.get().units.get(k).copied();
     let lf = units::length_factor(raw.units.length.as_deref().unwrap_or("m"))
         .map_err(|e| ModelFileError::from(unit_error(e, uline("length"))))?;
     let mf = units::mass_factor(raw.units.mass.as_deref().unwrap_or("kg"))
@@ -434,6 +454,7 @@ fn build(raw: RawModel, lines: &Lines) -> Result<Model, ModelFileError> {
             RawInertia::Elements(e) => elements(&e).map_err(|msg| {
                 ModelFileError::from(FileErrorDetail {
                     line: lines
+                        .get()
                         .bodies
                         .get(index)
                         .map(|(l, f)| f.get("inertia").copied().unwrap_or(*l)),
@@ -506,7 +527,7 @@ fn build(raw: RawModel, lines: &Lines) -> Result<Model, ModelFileError> {
     Model::new(info, bodies).map_err(|e: BuildError| {
         let idx = e.body.and_then(|k| numbers.iter().position(|&n| n == k));
         let line = idx
-            .and_then(|i| lines.bodies.get(i))
+            .and_then(|i| lines.get().bodies.get(i))
             .map(|(l, fields)| e.field.and_then(|f| fields.get(f).copied()).unwrap_or(*l));
         ModelFileError::from(FileErrorDetail {
             line,
