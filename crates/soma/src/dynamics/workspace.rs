@@ -367,13 +367,7 @@ pub(crate) fn inverse_checked(d: &Matrix3<f64>) -> Option<Matrix3<f64>> {
         m(0, 1) * m(2, 0) - m(0, 0) * m(2, 1),
         minor2,
     ) * k;
-    // The sum is finite only if every entry is (an overflowing sum only calls a finite
-    // inverse of entries near 1e308 singular).
-    inv.as_slice()
-        .iter()
-        .sum::<f64>()
-        .is_finite()
-        .then_some(inv)
+    inv.iter().all(|x| x.is_finite()).then_some(inv)
 }
 
 /// One inward step of the articulated body algorithm at the spherical joint of body index `i`
@@ -430,7 +424,7 @@ pub(crate) fn articulate_joint(
     if symmetric {
         mirror_lower(&mut d);
     }
-    let dinv = inverse_checked(&d).ok_or_else(|| DynamicsError::Singular { body: i + 1 })?;
+    let dinv = inverse_checked(&d).ok_or(DynamicsError::Singular { body: i + 1 })?;
     let u = s_0j * tau - moment_about(&p, &ws.pA[i]);
     let ut = if symmetric {
         Matrix6x3::from_data(nalgebra::ArrayStorage(um))
