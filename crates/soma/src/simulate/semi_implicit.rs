@@ -20,7 +20,7 @@
 //! the step's stability; accuracy does (see docs/scenario-format.md).
 //!
 //! Step control ([`StepControl`], the integrator `semi-implicit-euler-adaptive`): the local
-//! error of a step of length h in the speeds is ½ h² ẏ̈ to first order, the difference from a
+//! error of a step of length h in the speeds is ½ h² d²y/dt² to first order, the difference from a
 //! second-order (trapezoidal) update of the speeds; it is estimated from the change of the
 //! accelerations over the previous step, e ≈ ½ h² |a - a_prev| / h_prev, per speed, scaled by
 //! atol + rtol |y| and taken as the largest over the speeds. The next step is
@@ -88,7 +88,7 @@ pub(crate) fn advance(
 /// step's accelerations and length, and the proposed next step. Allocated once per run.
 pub(crate) struct StepControl {
     tol: Tolerances,
-    /// The accelerations ẏ of the last step (its first evaluation), and its length, s.
+    /// The accelerations ẏ of the last step (from its evaluation), and its length, s.
     a_prev: Vec<f64>,
     h_prev: f64,
     started: bool,
@@ -152,9 +152,9 @@ impl StepControl {
 }
 
 /// exp(½ φ) for a rotation vector φ (rad): the unit quaternion (cos(θ/2), sin(θ/2) φ/θ),
-/// θ = |φ|. For θ/2 < 0.05 (every step of a human body under 100 rad/s at 1 ms) by the
-/// series of cos x and sin x / x to x^8, whose first omitted terms are below 3e-20; sin_cos
-/// otherwise.
+/// θ = |φ|. For θ/2 < 0.05 (a human body's steps of 1 ms under 100 rad/s, of 2 ms under
+/// 50 rad/s) by the series of cos x and sin x / x to x^8, whose first omitted terms are below
+/// 3e-20; sin_cos otherwise.
 fn exp_half(phi: &Vector3<f64>) -> UnitQuaternion<f64> {
     let half = phi * 0.5;
     let x2 = half.norm_squared();
