@@ -10,7 +10,7 @@ use nalgebra::{DMatrix, Matrix3, Vector3};
 use serde_json::{json, Value};
 use soma::kinematics::{
     coordinate_names, momenta, partial_angular_velocities, update_positions, update_velocities,
-    Data,
+    Data, KinematicsError,
 };
 use soma::model::Model;
 use soma::pose::Pose;
@@ -18,13 +18,13 @@ use soma::units::UnitSystem;
 use std::fmt::Write;
 
 /// Positions (and, with speeds, velocities) of a pose.
-pub fn evaluate(model: &Model, pose: &Pose) -> Data {
+pub fn evaluate(model: &Model, pose: &Pose) -> Result<Data, KinematicsError> {
     let mut data = Data::new(model);
-    update_positions(model, &pose.configuration, &mut data);
+    update_positions(model, &pose.configuration, &mut data)?;
     if let Some(y) = &pose.speeds {
-        update_velocities(model, y, &mut data);
+        update_velocities(model, y, &mut data)?;
     }
-    data
+    Ok(data)
 }
 
 /// Unit names of the kinematics report.
@@ -70,8 +70,14 @@ fn landmark_positions(model: &Model, data: &Data) -> Vec<(String, usize, Vector3
         .collect()
 }
 
-pub fn kinematics(model: &Model, pose: &Pose, file: &str, u: UnitSystem, format: Format) -> String {
-    let data = evaluate(model, pose);
+pub fn kinematics(
+    model: &Model,
+    pose: &Pose,
+    file: &str,
+    u: UnitSystem,
+    format: Format,
+) -> Result<String, KinematicsError> {
+    let data = evaluate(model, pose)?;
     let m = momenta(model, &data);
     let moving = pose.speeds.is_some();
     let n = names(u);
@@ -102,7 +108,7 @@ pub fn kinematics(model: &Model, pose: &Pose, file: &str, u: UnitSystem, format:
             .iter()
             .map(|(name, body, p)| json!({"name": name, "body": body, "position": v3(p, lf)}))
             .collect();
-        return pretty(&json!({
+        return Ok(pretty(&json!({
             "model": model.name(),
             "pose": file,
             "units": {
@@ -125,7 +131,7 @@ pub fn kinematics(model: &Model, pose: &Pose, file: &str, u: UnitSystem, format:
             "angular_momentum": opt(v3(&m.angular_about_mass_center, ef)),
             "kinetic_energy": opt(json!(m.kinetic_energy * ef)),
             "landmarks": lms,
-        }));
+        })));
     }
     let mut s = String::new();
     let _ = writeln!(
@@ -227,7 +233,7 @@ pub fn kinematics(model: &Model, pose: &Pose, file: &str, u: UnitSystem, format:
             let _ = writeln!(s, "    {name:<18} body {body:>2}  {}", vec_text(p, lf, 4));
         }
     }
-    s
+    Ok(s)
 }
 
 /// The symbol of the block of the partial angular velocity array in body k's rows for speed
@@ -251,8 +257,13 @@ fn triplet_label(t: usize) -> String {
     format!("y{}-{}", 3 * t + 1, 3 * t + 3)
 }
 
-pub fn partials(model: &Model, pose: &Pose, file: &str, format: Format) -> String {
-    let data = evaluate(model, pose);
+pub fn partials(
+    model: &Model,
+    pose: &Pose,
+    file: &str,
+    format: Format,
+) -> Result<String, KinematicsError> {
+    let data = evaluate(model, pose)?;
     let j = partial_angular_velocities(model, &data);
     let n = model.len();
     if format == Format::Json {
@@ -279,13 +290,13 @@ pub fn partials(model: &Model, pose: &Pose, file: &str, format: Format) -> Strin
         let rows: Vec<Vec<f64>> = (0..j.nrows())
             .map(|r| j.row(r).iter().copied().collect())
             .collect();
-        return pretty(&json!({
+        return Ok(pretty(&json!({
             "model": model.name(),
             "pose": file,
             "speed_names": coordinate_names(model),
             "bodies": bodies,
             "matrix": rows,
-        }));
+        })));
     }
     let mut s = String::new();
     let _ = writeln!(
@@ -343,5 +354,5 @@ pub fn partials(model: &Model, pose: &Pose, file: &str, format: Format) -> Strin
             }
         }
     }
-    s
+    Ok(s)
 }

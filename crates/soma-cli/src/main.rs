@@ -399,7 +399,7 @@ fn run(command: Command) -> Result<(String, u8), CliError> {
                 None => report::inertia(&m, about.as_deref(), out.units.into(), out.format, None),
                 Some(file) => {
                     let p = load_pose(&m, Path::new(&file))?;
-                    let data = kinematics_report::evaluate(&m, &p);
+                    let data = kinematics_report::evaluate(&m, &p)?;
                     let posture = report::Posture {
                         file: &file,
                         S_0K: &data.S_0K,
@@ -424,7 +424,7 @@ fn run(command: Command) -> Result<(String, u8), CliError> {
                 &pose,
                 out.units.into(),
                 out.format,
-            ))
+            )?)
         }
         Command::Dynamics {
             model,
@@ -491,7 +491,7 @@ fn run(command: Command) -> Result<(String, u8), CliError> {
         } => {
             let m = resolve_model(model.as_deref().unwrap_or(DEFAULT_MODEL))?;
             let p = load_pose(&m, Path::new(&pose))?;
-            Ok(kinematics_report::partials(&m, &p, &pose, format))
+            Ok(kinematics_report::partials(&m, &p, &pose, format)?)
         }
         Command::Principal {
             ixx,

@@ -52,8 +52,8 @@ fn bench(c: &mut Criterion) {
     c.bench_function("soma_kinematics_positions_velocities", |b| {
         b.iter(|| {
             let (cfg, y, _, _) = next();
-            update_positions(&model, cfg, &mut ws.kin);
-            update_velocities(&model, y, &mut ws.kin);
+            update_positions(&model, cfg, &mut ws.kin).unwrap();
+            update_velocities(&model, y, &mut ws.kin).unwrap();
             black_box(ws.kin.v_OGk_0[5]);
         })
     });

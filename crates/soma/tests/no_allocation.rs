@@ -75,9 +75,9 @@ fn hot_loops_allocate_nothing() {
     forward_dynamics_aba(&model, &cfg, &y, &Forces::default(), &mut ws).unwrap();
     let n = allocations_in(|| {
         for _ in 0..10 {
-            update_positions(&model, &cfg, &mut ws.kin);
-            update_velocities(&model, &y, &mut ws.kin);
-            update_accelerations(&model, &y, &ydot, &mut ws.kin);
+            update_positions(&model, &cfg, &mut ws.kin).unwrap();
+            update_velocities(&model, &y, &mut ws.kin).unwrap();
+            update_accelerations(&model, &y, &ydot, &mut ws.kin).unwrap();
             std::hint::black_box(momenta(&model, &ws.kin));
         }
     });

@@ -62,7 +62,7 @@ pub fn forward_dynamics_aba<'w>(
         let yd = joint_acceleration(ws, i, model.bodies()[i].lower - 1);
         ws.ydot.rows_mut(3 * i + 3, 3).copy_from(&yd);
     }
-    crate::kinematics::update_velocities(model, y, &mut ws.kin);
-    crate::kinematics::update_accelerations(model, y, ws.ydot.as_slice(), &mut ws.kin);
+    crate::kinematics::update_velocities_unchecked(model, y, &mut ws.kin);
+    crate::kinematics::update_accelerations_unchecked(model, y, ws.ydot.as_slice(), &mut ws.kin);
     Ok(ws.ydot.as_slice())
 }

@@ -6,7 +6,7 @@ use super::{inverse_dynamics, DynamicsError, Forces};
 use crate::kinematics::Configuration;
 use crate::model::Model;
 
-use crate::kinematics::update_positions;
+use crate::kinematics::update_positions_unchecked;
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
 /// The mass matrix M(q) (3N+3 square, in the order of the speeds), into `ws.M`. Allocates
@@ -32,7 +32,7 @@ pub fn mass_matrix_crba<'w>(
 ) -> Result<&'w DMatrix<f64>, DynamicsError> {
     check_workspace(model, ws)?;
     cfg.validate(model)?;
-    update_positions(model, cfg, &mut ws.kin);
+    update_positions_unchecked(model, cfg, &mut ws.kin);
     let Workspace {
         kin,
         Ic_m,
@@ -232,7 +232,7 @@ pub fn forward_dynamics_crba<'w>(
         }
         ws.ydot[i] = s / ws.L[(i, i)];
     }
-    crate::kinematics::update_velocities(model, y, &mut ws.kin);
-    crate::kinematics::update_accelerations(model, y, ws.ydot.as_slice(), &mut ws.kin);
+    crate::kinematics::update_velocities_unchecked(model, y, &mut ws.kin);
+    crate::kinematics::update_accelerations_unchecked(model, y, ws.ydot.as_slice(), &mut ws.kin);
     Ok(ws.ydot.as_slice())
 }

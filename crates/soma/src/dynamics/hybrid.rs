@@ -105,8 +105,8 @@ pub fn hybrid_dynamics_aba(
     };
     prepare(model, cfg, y, forces.external, ws);
     hybrid_core(model, forces, prescribed, ydot_prescribed, h, cj, bb, ws)?;
-    crate::kinematics::update_velocities(model, y, &mut ws.kin);
-    crate::kinematics::update_accelerations(model, y, ws.ydot.as_slice(), &mut ws.kin);
+    crate::kinematics::update_velocities_unchecked(model, y, &mut ws.kin);
+    crate::kinematics::update_accelerations_unchecked(model, y, ws.ydot.as_slice(), &mut ws.kin);
     Ok(())
 }
 

@@ -17,8 +17,8 @@
 use super::workspace::{tau_at, validate, Workspace};
 use super::{DynamicsError, Forces, LoadFrame};
 use crate::kinematics::{
-    partial_angular_velocities, partial_velocities, update_accelerations, update_positions,
-    update_velocities, Configuration, Data,
+    partial_angular_velocities, partial_velocities, update_accelerations_unchecked,
+    update_positions_unchecked, update_velocities_unchecked, Configuration, Data,
 };
 use crate::model::Model;
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
@@ -71,11 +71,11 @@ pub fn kane(
     let n = model.len();
     let dof = 3 * n + 3;
     let data = &mut ws.kin;
-    update_positions(model, cfg, data);
-    update_velocities(model, y, data);
+    update_positions_unchecked(model, cfg, data);
+    update_velocities_unchecked(model, y, data);
     // The ẏ-free accelerations a⁰ and α⁰.
     let zeros = vec![0.0; dof];
-    update_accelerations(model, y, &zeros, data);
+    update_accelerations_unchecked(model, y, &zeros, data);
     let jv = partial_velocities(model, data);
     let jw = partial_angular_velocities(model, data);
     let mut m = DMatrix::zeros(dof, dof);

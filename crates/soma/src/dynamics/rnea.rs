@@ -63,7 +63,7 @@ pub fn inverse_dynamics<'w>(
         }
     }
     // Kinematics of the motion for reports.
-    crate::kinematics::update_velocities(model, y, &mut ws.kin);
-    crate::kinematics::update_accelerations(model, y, ydot, &mut ws.kin);
+    crate::kinematics::update_velocities_unchecked(model, y, &mut ws.kin);
+    crate::kinematics::update_accelerations_unchecked(model, y, ydot, &mut ws.kin);
     Ok(ws.tau.as_slice())
 }

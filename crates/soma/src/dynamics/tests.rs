@@ -173,7 +173,7 @@ fn kinetic_energy_from_mass_matrix() {
         let mm = mass_matrix_crba(&m, &cfg, &mut ws).unwrap().clone();
         let yv = DVector::from_column_slice(&y);
         let t_m = 0.5 * yv.dot(&(&mm * &yv));
-        crate::kinematics::update_velocities(&m, &y, &mut ws.kin);
+        crate::kinematics::update_velocities_unchecked(&m, &y, &mut ws.kin);
         let e = energy(&m, &DEFAULT_GRAVITY, &ws).unwrap();
         assert!((t_m - e.kinetic).abs() <= 1e-12 * e.kinetic);
     }
@@ -320,8 +320,8 @@ fn free_floating_body_conserves_momentum() {
         ..Forces::default()
     };
     let measure = |cfg: &Configuration, y: &[f64], ws: &mut Workspace| {
-        crate::kinematics::update_positions(&m, cfg, &mut ws.kin);
-        crate::kinematics::update_velocities(&m, y, &mut ws.kin);
+        crate::kinematics::update_positions_unchecked(&m, cfg, &mut ws.kin);
+        crate::kinematics::update_velocities_unchecked(&m, y, &mut ws.kin);
         momenta(&m, &ws.kin)
     };
     let start = measure(&cfg, &y, &mut ws);

@@ -1,7 +1,7 @@
 //! Per-evaluation storage for the dynamics algorithms, made once per model.
 
 use super::{DynamicsError, ExternalLoad, Forces, LoadFrame};
-use crate::kinematics::{check_vector, update_positions, Configuration, Data};
+use crate::kinematics::{check_vector, update_positions_unchecked, Configuration, Data};
 use crate::model::Model;
 use crate::spatial::{self, ang, join, lin, RigidInertia};
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, SMatrix, Vector3, Vector6};
@@ -183,7 +183,7 @@ pub(crate) fn prepare(
     external: &[ExternalLoad],
     ws: &mut Workspace,
 ) {
-    update_positions(model, cfg, &mut ws.kin);
+    update_positions_unchecked(model, cfg, &mut ws.kin);
     prepare_spatial(model, y, external, ws);
 }
 

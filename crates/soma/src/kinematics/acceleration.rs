@@ -2,7 +2,7 @@
 //! centres, from the generalized speeds and their derivatives (the derivatives of Huston 11.9
 //! and 11.49).
 
-use super::Data;
+use super::{Data, KinematicsError};
 use crate::model::Model;
 use nalgebra::Vector3;
 
@@ -12,7 +12,28 @@ use nalgebra::Vector3;
 ///
 /// With ω̂k in Bj components, d/dt (S_0J ω̂k) = S_0J dω̂k/dt + ωj × (S_0J ω̂k), so
 /// αk = αj + S_0J ẏk + ωj × (S_0J ŷk). The root's ẏ1..3 is the acceleration of O1 in R.
-pub fn update_accelerations(model: &Model, y: &[f64], ydot: &[f64], data: &mut Data) {
+///
+/// Errors: `data` made for a model of another size, or `y` or `ydot` of another length.
+pub fn update_accelerations(
+    model: &Model,
+    y: &[f64],
+    ydot: &[f64],
+    data: &mut Data,
+) -> Result<(), KinematicsError> {
+    data.check(model)?;
+    super::check_length("speeds", y, model.len())?;
+    super::check_length("speed rates", ydot, model.len())?;
+    update_accelerations_unchecked(model, y, ydot, data);
+    Ok(())
+}
+
+/// [`update_accelerations`] for a `data` and vectors known to fit the model.
+pub(crate) fn update_accelerations_unchecked(
+    model: &Model,
+    y: &[f64],
+    ydot: &[f64],
+    data: &mut Data,
+) {
     for (i, b) in model.bodies().iter().enumerate() {
         let w_hat = Vector3::new(y[3 * i + 3], y[3 * i + 4], y[3 * i + 5]);
         let w_hat_dot = Vector3::new(ydot[3 * i + 3], ydot[3 * i + 4], ydot[3 * i + 5]);

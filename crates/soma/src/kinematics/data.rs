@@ -1,5 +1,6 @@
 //! Per-evaluation kinematic data, kept apart from the immutable model.
 
+use super::KinematicsError;
 use crate::model::Model;
 use nalgebra::{Matrix3, Vector3};
 
@@ -42,6 +43,27 @@ impl Data {
             alpha_0K_0: z.clone(),
             a_OOk_0: z.clone(),
             a_OGk_0: z,
+        }
+    }
+
+    /// The data was made for a model of this size ([`Data::new`]): every array has one entry
+    /// per body.
+    pub(crate) fn check(&self, model: &Model) -> Result<(), KinematicsError> {
+        let n = model.len();
+        let lens = [
+            self.S_0K.len(),
+            self.p_OOk_0.len(),
+            self.p_OGk_0.len(),
+            self.w_0K_0.len(),
+            self.v_OOk_0.len(),
+            self.v_OGk_0.len(),
+            self.alpha_0K_0.len(),
+            self.a_OOk_0.len(),
+            self.a_OGk_0.len(),
+        ];
+        match lens.iter().find(|&&l| l != n) {
+            None => Ok(()),
+            Some(&l) => Err(KinematicsError::WrongData { data: l, model: n }),
         }
     }
 }

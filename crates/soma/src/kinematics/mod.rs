@@ -22,6 +22,7 @@ mod position;
 mod velocity;
 
 pub use acceleration::update_accelerations;
+pub(crate) use acceleration::update_accelerations_unchecked;
 pub use configuration::{coordinate_names, Configuration};
 pub use data::Data;
 pub use momentum::{kinetic_energy, momenta, Momenta};
@@ -29,7 +30,9 @@ pub use partial::{
     partial_angular_velocities, partial_angular_velocities_for_rates, partial_velocities,
 };
 pub use position::update_positions;
+pub(crate) use position::update_positions_unchecked;
 pub use velocity::update_velocities;
+pub(crate) use velocity::update_velocities_unchecked;
 
 use thiserror::Error;
 
@@ -66,6 +69,14 @@ pub enum KinematicsError {
         /// The rotation error.
         source: crate::rotation::RotationError,
     },
+    /// Kinematic data ([`Data`]) made for a model of another size.
+    #[error("the kinematic data holds {data} bodies; the model has {model} (make it with Data::new for this model)")]
+    WrongData {
+        /// Bodies the data holds.
+        data: usize,
+        /// Bodies of the model.
+        model: usize,
+    },
     /// A rotation matrix that is not one.
     #[error("body {body}: S_JK is not a rotation: {source}")]
     NotARotation {
@@ -76,21 +87,33 @@ pub enum KinematicsError {
     },
 }
 
+/// A vector of 3N + 3 generalized quantities has that length.
+pub(crate) fn check_length(
+    what: &'static str,
+    v: &[f64],
+    n_bodies: usize,
+) -> Result<(), KinematicsError> {
+    let expected = 3 * n_bodies + 3;
+    if v.len() == expected {
+        Ok(())
+    } else {
+        Err(KinematicsError::WrongLength {
+            what,
+            expected,
+            found: v.len(),
+            bodies: n_bodies,
+        })
+    }
+}
+
+/// [`check_length`], and every entry finite (`names` names the coordinate of an index).
 pub(crate) fn check_vector(
     what: &'static str,
     v: &[f64],
     n_bodies: usize,
     names: impl Fn(usize) -> String,
 ) -> Result<(), KinematicsError> {
-    let expected = 3 * n_bodies + 3;
-    if v.len() != expected {
-        return Err(KinematicsError::WrongLength {
-            what,
-            expected,
-            found: v.len(),
-            bodies: n_bodies,
-        });
-    }
+    check_length(what, v, n_bodies)?;
     if let Some(i) = v.iter().position(|x| !x.is_finite()) {
         return Err(KinematicsError::NotFinite {
             what,

@@ -1,13 +1,34 @@
 //! Configuration kinematics: transformation matrices S_0K by the lower body array (Huston
 //! 11.36 to 11.38) and the positions of the origins and mass centres (Huston 10.87, 10.88).
 
-use super::{Configuration, Data};
+use super::{Configuration, Data, KinematicsError};
 use crate::model::Model;
 
 /// Fill `data.S_0K`, `data.p_OOk_0` and `data.p_OGk_0` from a configuration. Bodies are visited
 /// in number order, so each lower body is done before its children (L(K) < K). Allocates
-/// nothing. The configuration must have one S_JK per body (see [`Configuration::validate`]).
-pub fn update_positions(model: &Model, cfg: &Configuration, data: &mut Data) {
+/// nothing. Errors: `data` made for a model of another size, or a configuration with another
+/// number of bodies (its S_JK are not checked to be rotations: see
+/// [`Configuration::validate`]).
+pub fn update_positions(
+    model: &Model,
+    cfg: &Configuration,
+    data: &mut Data,
+) -> Result<(), KinematicsError> {
+    data.check(model)?;
+    if cfg.S_JK.len() != model.len() {
+        return Err(KinematicsError::WrongLength {
+            what: "orientations",
+            expected: model.len(),
+            found: cfg.S_JK.len(),
+            bodies: model.len(),
+        });
+    }
+    update_positions_unchecked(model, cfg, data);
+    Ok(())
+}
+
+/// [`update_positions`] for a `data` and a configuration known to fit the model.
+pub(crate) fn update_positions_unchecked(model: &Model, cfg: &Configuration, data: &mut Data) {
     for (i, b) in model.bodies().iter().enumerate() {
         let S_JK = cfg.S_JK[i];
         if b.lower == 0 {

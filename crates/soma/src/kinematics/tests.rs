@@ -56,7 +56,7 @@ fn posed(model: &Model, rng: &mut Lcg) -> (Configuration, Data) {
     q[0] = 0.3;
     let cfg = Configuration::from_coordinates(model, &q).unwrap();
     let mut data = Data::new(model);
-    update_positions(model, &cfg, &mut data);
+    update_positions_unchecked(model, &cfg, &mut data);
     (cfg, data)
 }
 
@@ -146,7 +146,7 @@ fn check_pattern(model: &Model, table: &[&str]) {
 fn reference_configuration_reproduces_the_tables() {
     let m = male();
     let mut data = Data::new(&m);
-    update_positions(&m, &Configuration::reference(&m), &mut data);
+    update_positions_unchecked(&m, &Configuration::reference(&m), &mut data);
     for s in &data.S_0K {
         assert_eq!(*s, Matrix3::identity());
     }
@@ -169,7 +169,7 @@ fn left_arm_raised_sideways() {
     q[3 * 4] = std::f64::consts::FRAC_PI_2; // left_shoulder.alpha (body 4: q[3k..3k+3])
     let cfg = Configuration::from_coordinates(&m, &q).unwrap();
     let mut data = Data::new(&m);
-    update_positions(&m, &cfg, &mut data);
+    update_positions_unchecked(&m, &cfg, &mut data);
     let shoulder = Vector3::new(0.0, 0.696, 0.3375 + 0.675 + 0.483) * FOOT;
     let hand = shoulder + Vector3::new(0.0, 0.975 + 0.975 + 0.283, 0.0) * FOOT;
     assert!(
@@ -199,15 +199,15 @@ fn partial_velocities_equal_finite_differences() {
             let y = rng.vec(3 * model.len() + 3, 1.5);
             let jv = partial_velocities(&model, &data);
             let jw = partial_angular_velocities(&model, &data);
-            update_velocities(&model, &y, &mut data);
+            update_velocities_unchecked(&model, &y, &mut data);
             let yv = DVector::from_column_slice(&y);
             let v = &jv * &yv;
             let w = &jw * &yv;
             let h = 1e-5;
             let mut plus = Data::new(&model);
             let mut minus = Data::new(&model);
-            update_positions(&model, &advance(&cfg, &y, h), &mut plus);
-            update_positions(&model, &advance(&cfg, &y, -h), &mut minus);
+            update_positions_unchecked(&model, &advance(&cfg, &y, h), &mut plus);
+            update_positions_unchecked(&model, &advance(&cfg, &y, -h), &mut minus);
             for k in 0..model.len() {
                 let fd = (plus.p_OGk_0[k] - minus.p_OGk_0[k]) / (2.0 * h);
                 let vk = v.fixed_rows::<3>(3 * k).into_owned();
@@ -242,7 +242,7 @@ fn partials_for_rates_agree_with_speeds() {
     q[0] = 0.0;
     let cfg = Configuration::from_coordinates(&m, &q).unwrap();
     let mut data = Data::new(&m);
-    update_positions(&m, &cfg, &mut data);
+    update_positions_unchecked(&m, &cfg, &mut data);
     let qdot = rng.vec(54, 2.0);
     // Speeds from rates, Huston (11.7): ŷk = W(αk, βk) q̇k.
     let mut y = qdot.clone();
@@ -263,8 +263,8 @@ fn accelerations_equal_finite_differences_of_velocities() {
     let (cfg, mut data) = posed(&model, &mut rng);
     let y = rng.vec(54, 1.0);
     let ydot = rng.vec(54, 3.0);
-    update_velocities(&model, &y, &mut data);
-    update_accelerations(&model, &y, &ydot, &mut data);
+    update_velocities_unchecked(&model, &y, &mut data);
+    update_accelerations_unchecked(&model, &y, &ydot, &mut data);
     let h = 1e-5;
     let at = |s: f64| {
         // Positions at t + s from the speeds at t (second-order accurate is enough for a
@@ -272,8 +272,8 @@ fn accelerations_equal_finite_differences_of_velocities() {
         let ys: Vec<f64> = y.iter().zip(&ydot).map(|(a, b)| a + s * b).collect();
         let mid: Vec<f64> = y.iter().zip(&ydot).map(|(a, b)| a + 0.5 * s * b).collect();
         let mut d = Data::new(&model);
-        update_positions(&model, &advance(&cfg, &mid, s), &mut d);
-        update_velocities(&model, &ys, &mut d);
+        update_positions_unchecked(&model, &advance(&cfg, &mid, s), &mut d);
+        update_velocities_unchecked(&model, &ys, &mut d);
         d
     };
     let (p, m) = (at(h), at(-h));
@@ -304,7 +304,7 @@ fn kinetic_energy_from_partials() {
     let y = rng.vec(54, 1.0);
     let jv = partial_velocities(&model, &data);
     let jw = partial_angular_velocities(&model, &data);
-    update_velocities(&model, &y, &mut data);
+    update_velocities_unchecked(&model, &y, &mut data);
     let yv = DVector::from_vec(y);
     let mut t = 0.0;
     for (k, b) in model.bodies().iter().enumerate() {
@@ -345,4 +345,56 @@ fn bad_vectors_are_named() {
         cfg.coordinates(),
         Err(KinematicsError::Singular { body: 5, .. })
     ));
+}
+
+#[test]
+fn kinematics_of_data_or_vectors_of_another_size_are_errors() {
+    // Data of another model, or vectors of another length, are refused, not indexed out of
+    // bounds; what fits is computed as before.
+    let m = male();
+    let cfg = Configuration::reference(&m);
+    let y = vec![0.1; 54];
+    let mut data = Data::new(&m);
+    assert_eq!(update_positions(&m, &cfg, &mut data), Ok(()));
+    assert_eq!(update_velocities(&m, &y, &mut data), Ok(()));
+    assert_eq!(update_accelerations(&m, &y, &y, &mut data), Ok(()));
+    let mut short = Data::new(&m);
+    short.v_OGk_0.pop();
+    let error = KinematicsError::WrongData {
+        data: 16,
+        model: 17,
+    };
+    let wrong = Err(error.clone());
+    assert_eq!(update_positions(&m, &cfg, &mut short), wrong);
+    assert_eq!(update_velocities(&m, &y, &mut short), wrong);
+    assert_eq!(update_accelerations(&m, &y, &y, &mut short), wrong);
+    assert!(matches!(
+        update_velocities(&m, &y[..51], &mut data),
+        Err(KinematicsError::WrongLength {
+            what: "speeds",
+            expected: 54,
+            found: 51,
+            ..
+        })
+    ));
+    assert!(matches!(
+        update_accelerations(&m, &y, &y[..3], &mut data),
+        Err(KinematicsError::WrongLength {
+            what: "speed rates",
+            found: 3,
+            ..
+        })
+    ));
+    let mut fewer = cfg.clone();
+    fewer.S_JK.pop();
+    assert!(matches!(
+        update_positions(&m, &fewer, &mut data),
+        Err(KinematicsError::WrongLength {
+            what: "orientations",
+            found: 16,
+            ..
+        })
+    ));
+    let text = error.to_string();
+    assert!(text.contains("16 bodies") && text.contains("17"), "{text}");
 }

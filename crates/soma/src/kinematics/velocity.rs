@@ -1,14 +1,23 @@
 //! Velocity kinematics: absolute angular velocities by the addition theorem (Huston 11.9 to
 //! 11.13, 11.49) and the velocities of the origins and mass centres.
 
-use super::Data;
+use super::{Data, KinematicsError};
 use crate::model::Model;
 use nalgebra::Vector3;
 
 /// Fill `data.w_0K_0`, `data.v_OOk_0`, `data.v_OGk_0` from the generalized speeds `y`
 /// (length 3N+3, Huston Table 11.5). Positions must be current ([`super::update_positions`]).
-/// Allocates nothing. `y` must have length 3N+3 (checked by the callers that take user input).
-pub fn update_velocities(model: &Model, y: &[f64], data: &mut Data) {
+/// Allocates nothing. Errors: `data` made for a model of another size, or `y` of another
+/// length.
+pub fn update_velocities(model: &Model, y: &[f64], data: &mut Data) -> Result<(), KinematicsError> {
+    data.check(model)?;
+    super::check_length("speeds", y, model.len())?;
+    update_velocities_unchecked(model, y, data);
+    Ok(())
+}
+
+/// [`update_velocities`] for a `data` and speeds known to fit the model.
+pub(crate) fn update_velocities_unchecked(model: &Model, y: &[f64], data: &mut Data) {
     for (i, b) in model.bodies().iter().enumerate() {
         let w_hat = Vector3::new(y[3 * i + 3], y[3 * i + 4], y[3 * i + 5]);
         if b.lower == 0 {

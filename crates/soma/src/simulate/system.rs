@@ -24,7 +24,9 @@ use crate::dynamics::{
     add_point_damping, hybrid_dynamics_aba_unchecked, mass_matrix_crba, passive, DynamicsError,
     ExternalLoad, Forces, ImplicitDamping, JointProperties, LimitArcs, LoadFrame, Workspace,
 };
-use crate::kinematics::{momenta, update_positions, update_velocities, Configuration};
+use crate::kinematics::{
+    momenta, update_positions_unchecked, update_velocities_unchecked, Configuration,
+};
 use crate::model::{Model, RootJoint};
 use crate::rotation::{bryant_matrix, bryant_rate_matrix, bryant_rate_matrix_derivative};
 use nalgebra::{DMatrix, Matrix3, Matrix6, Quaternion, UnitQuaternion, Vector3};
@@ -421,8 +423,8 @@ impl<'a> System<'a> {
             }
         }
         // Kinematics for the contact forces.
-        update_positions(self.model, &self.cfg, &mut self.ws.kin);
-        update_velocities(self.model, &self.y, &mut self.ws.kin);
+        update_positions_unchecked(self.model, &self.cfg, &mut self.ws.kin);
+        update_velocities_unchecked(self.model, &self.y, &mut self.ws.kin);
         // Passive joint moments.
         self.tau.fill(0.0);
         self.elastic = if let Some(h) = implicit {

@@ -178,8 +178,8 @@ fn check_self_rotation(m: &Model, mem: &Memory) {
     let mut data = crate::kinematics::Data::new(m);
     for i in 0..mem.t.len() {
         let c = Configuration::from_coordinates(m, &mem.q[i]).unwrap();
-        crate::kinematics::update_positions(m, &c, &mut data);
-        crate::kinematics::update_velocities(m, &mem.y[i], &mut data);
+        crate::kinematics::update_positions_unchecked(m, &c, &mut data);
+        crate::kinematics::update_velocities_unchecked(m, &mem.y[i], &mut data);
         let g = mem.mass_center[i];
         let mut sum = 0.0;
         for (k, b) in m.bodies().iter().enumerate() {
@@ -303,7 +303,7 @@ fn quiet_standing(method: Method) {
         .collect();
     let mut cfg = Configuration::from_coordinates(&m, &q).unwrap();
     let mut data = crate::kinematics::Data::new(&m);
-    crate::kinematics::update_positions(&m, &cfg, &mut data);
+    crate::kinematics::update_positions_unchecked(&m, &cfg, &mut data);
     let z = ["right_heel", "left_heel", "right_toe", "left_toe"]
         .iter()
         .map(|n| {

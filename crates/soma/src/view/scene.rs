@@ -15,7 +15,7 @@
 
 #![allow(non_snake_case)]
 
-use crate::kinematics::{update_positions, Data};
+use crate::kinematics::{update_positions_unchecked, Data};
 use crate::model::Model;
 use crate::motion::Motion;
 use nalgebra::{Matrix3, Vector3};
@@ -156,7 +156,7 @@ impl Scene {
             .iter()
             .zip(&motion.frames)
             .map(|(&t, cfg)| {
-                update_positions(model, cfg, &mut data);
+                update_positions_unchecked(model, cfg, &mut data);
                 let mut sticks = Vec::new();
                 for (i, b) in model.bodies().iter().enumerate() {
                     if b.lower > 0 {
@@ -334,7 +334,7 @@ mod tests {
         };
         let scene = Scene::new(&m, &motion);
         let mut d = Data::new(&m);
-        update_positions(&m, &c, &mut d);
+        update_positions_unchecked(&m, &c, &mut d);
         let f = &scene.frames[1];
         assert_eq!(f.time_s, 0.5);
         for i in 0..m.len() {

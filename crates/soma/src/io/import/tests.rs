@@ -7,7 +7,7 @@ use super::skeleton::SkeletonMapping;
 use super::storage::parse_storage;
 use super::*;
 use crate::anthropometry::load_builtin;
-use crate::kinematics::{update_positions, Configuration, Data};
+use crate::kinematics::{update_positions_unchecked, Configuration, Data};
 use crate::rotation::{angles_from_matrix, Axis, Convention, Sequence};
 use nalgebra::{Matrix3, Vector3};
 
@@ -175,7 +175,7 @@ fn opensim_full_body_defaults_have_the_documented_signs() {
     // OpenSim (tx, ty, tz) = (0.3, 0.95, 0.2) is soma (0.3, -0.2, 0.95).
     assert!((c.p_OO1_0 - Vector3::new(0.3, -0.2, 0.95)).norm() < 1e-15);
     let mut d = Data::new(&m);
-    update_positions(&m, c, &mut d);
+    update_positions_unchecked(&m, c, &mut d);
     let down = -Vector3::z();
     // Right thigh flexed 40 degrees: its axis (down in the reference) swings forward.
     let thigh = d.S_0K[11] * down;
@@ -498,7 +498,7 @@ fn synthetic_bvh(m: &Model, motion: &Motion, shift: usize) -> String {
     ));
     for c in &motion.frames {
         let mut d = Data::new(m);
-        update_positions(m, c, &mut d);
+        update_positions_unchecked(m, c, &mut d);
         // Global orientation of each BVH joint, soma axes.
         let mut g = vec![Matrix3::identity(); sk.len()];
         for &j in &order {
@@ -582,7 +582,7 @@ fn cmu_fixture_imports_with_the_default_mapping() {
     motion.validate(&m).unwrap();
     let mut d = Data::new(&m);
     // Frame 1 is the T-pose (all rotations zero): the arms point sideways, the legs down.
-    update_positions(&m, &motion.frames[0], &mut d);
+    update_positions_unchecked(&m, &motion.frames[0], &mut d);
     let down = -Vector3::z();
     let larm = d.S_0K[3] * down;
     let rarm = d.S_0K[8] * down;
@@ -596,7 +596,7 @@ fn cmu_fixture_imports_with_the_default_mapping() {
     // Frame 3 bends the left elbow 80 degrees about the file's Y axis (soma's up in the
     // T-pose): the forearm turns forward, 10 degrees short of straight ahead. (90 degrees
     // would be the Bryant singularity of the elbow, beta = -90 degrees.)
-    update_positions(&m, &motion.frames[2], &mut d);
+    update_positions_unchecked(&m, &motion.frames[2], &mut d);
     let fore = d.S_0K[4] * down;
     let a = 80f64.to_radians();
     assert!(
