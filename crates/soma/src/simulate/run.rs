@@ -197,6 +197,7 @@ impl Sampler {
     }
 
     /// Hand the recorder the sample of state `x` at `t` (`dx` scratch of the state's length).
+    /// A recorded sample becomes `last` and is reported to `progress`.
     fn record<R: Recorder>(
         &mut self,
         sys: &mut System,
@@ -204,12 +205,34 @@ impl Sampler {
         x: &[f64],
         dx: &mut [f64],
         rec: &mut R,
+        progress: &mut dyn FnMut(f64),
     ) -> Result<Result<(), SimError>, R::Error> {
         let with_rates = match sys.observe(t, x, self.rates, dx) {
             Ok(w) => w,
             Err(e) => return Ok(Err(e)),
         };
-        self.emit(sys, t, x, with_rates, rec)
+        self.emit(sys, t, x, with_rates, rec, progress)
+    }
+
+    /// The sample of an output time: left pending for the next implicit step's evaluation
+    /// when `defer` (there is a next implicit step) and [`Sampler::can_reuse`], else
+    /// [`Sampler::record`]ed now.
+    #[allow(clippy::too_many_arguments)]
+    fn output<R: Recorder>(
+        &mut self,
+        sys: &mut System,
+        t: f64,
+        x: &[f64],
+        dx: &mut [f64],
+        rec: &mut R,
+        progress: &mut dyn FnMut(f64),
+        defer: bool,
+    ) -> Result<Result<(), SimError>, R::Error> {
+        if defer && self.can_reuse(sys) {
+            self.pending = true;
+            return Ok(Ok(()));
+        }
+        self.record(sys, t, x, dx, rec, progress)
     }
 
     /// Whether a sample can be read off the evaluation of an implicit step at its state
@@ -229,8 +252,9 @@ impl Sampler {
         t: f64,
         x: &[f64],
         rec: &mut R,
+        progress: &mut dyn FnMut(f64),
     ) -> Result<Result<(), SimError>, R::Error> {
-        self.emit(sys, t, x, false, rec)
+        self.emit(sys, t, x, false, rec, progress)
     }
 
     fn emit<R: Recorder>(
@@ -240,6 +264,7 @@ impl Sampler {
         x: &[f64],
         with_rates: bool,
         rec: &mut R,
+        progress: &mut dyn FnMut(f64),
     ) -> Result<Result<(), SimError>, R::Error> {
         let Sampler {
             q,
@@ -285,6 +310,8 @@ impl Sampler {
             singular,
         };
         rec.record(&sample)?;
+        self.last = t;
+        progress(t);
         Ok(Ok(()))
     }
 }
@@ -311,11 +338,9 @@ impl Sampler {
         }
         if self.pending {
             self.pending = false;
-            if let Err(e) = self.emit_evaluated(sys, t, x, rec)? {
+            if let Err(e) = self.emit_evaluated(sys, t, x, rec, progress)? {
                 return Ok(Err(e));
             }
-            self.last = t;
-            progress(t);
         }
         Ok(advance(sys, t, x, h, dx))
     }
@@ -333,10 +358,8 @@ impl Sampler {
     ) -> Result<(), R::Error> {
         if self.pending {
             self.pending = false;
-            if self.record(sys, t, x, dx, rec)?.is_ok() {
-                self.last = t;
-                progress(t);
-            }
+            // A sample that cannot be taken is left out: the run is ending anyway, at `last`.
+            let _ = self.record(sys, t, x, dx, rec, progress)?;
         }
         Ok(())
     }
@@ -373,10 +396,9 @@ pub fn run<R: Recorder>(
     let out_time = |i: usize| (i as f64 * dt_out).min(settings.duration);
     let mut evaluations = 0usize;
     let mut steps = 0usize;
-    if let Err(e) = sampler.record(&mut sys, 0.0, &x, &mut dx, rec)? {
+    if let Err(e) = sampler.record(&mut sys, 0.0, &x, &mut dx, rec, progress)? {
         return Ok(Outcome::Failed { at: 0.0, error: e });
     }
-    progress(0.0);
     let mut stages = Stages::new(len);
     let mut t = 0.0;
     let mut next_out = 1usize;
@@ -410,17 +432,12 @@ pub fn run<R: Recorder>(
                         break;
                     }
                 }
-                if next_out < n_out && sampler.can_reuse(&sys) {
-                    // Recorded from the next step's evaluation, at this state.
-                    sampler.pending = true;
-                } else if let Err(e) = sampler.record(&mut sys, t, &x, &mut dx, rec)? {
+                let defer = next_out < n_out;
+                if let Err(e) = sampler.output(&mut sys, t, &x, &mut dx, rec, progress, defer)? {
                     return Ok(Outcome::Failed {
                         at: sampler.last,
                         error: e,
                     });
-                } else {
-                    sampler.last = t;
-                    progress(t);
                 }
                 next_out += 1;
             }
@@ -466,17 +483,14 @@ pub fn run<R: Recorder>(
                 sys.normalize(&mut x);
                 sys.apply_drivers_to_state(t, &mut x);
                 if (i + 1) % per_out == 0 || last_step {
-                    if implicit && !last_step && sampler.can_reuse(&sys) {
-                        // Recorded from the next step's evaluation, at this state.
-                        sampler.pending = true;
-                    } else if let Err(e) = sampler.record(&mut sys, t, &x, &mut dx, rec)? {
+                    let defer = implicit && !last_step;
+                    if let Err(e) =
+                        sampler.output(&mut sys, t, &x, &mut dx, rec, progress, defer)?
+                    {
                         return Ok(Outcome::Failed {
                             at: sampler.last,
                             error: e,
                         });
-                    } else {
-                        sampler.last = t;
-                        progress(t);
                     }
                 }
             }
@@ -542,14 +556,14 @@ pub fn run<R: Recorder>(
                         pair.dense(theta, &mut out);
                         sys.normalize(&mut out);
                         sys.apply_drivers_to_state(to, &mut out);
-                        if let Err(e) = sampler.record(&mut sys, to, &out, &mut dx, rec)? {
+                        if let Err(e) =
+                            sampler.record(&mut sys, to, &out, &mut dx, rec, progress)?
+                        {
                             return Ok(Outcome::Failed {
                                 at: sampler.last,
                                 error: e,
                             });
                         }
-                        sampler.last = to;
-                        progress(to);
                         next_out += 1;
                     }
                     t = t_new;
