@@ -65,14 +65,7 @@ impl Configuration {
 
     /// Check that every S_JK is a rotation (orthonormal, det +1, finite) and the count matches.
     pub fn validate(&self, model: &Model) -> Result<(), KinematicsError> {
-        if self.S_JK.len() != model.len() {
-            return Err(KinematicsError::WrongLength {
-                what: "orientations",
-                expected: model.len(),
-                found: self.S_JK.len(),
-                bodies: model.len(),
-            });
-        }
+        self.check_bodies(model)?;
         for (i, s) in self.S_JK.iter().enumerate() {
             check_rotation_matrix(s).map_err(|e| KinematicsError::NotARotation {
                 body: i + 1,
@@ -87,5 +80,19 @@ impl Configuration {
             });
         }
         Ok(())
+    }
+
+    /// One S_JK per body of the model.
+    pub(crate) fn check_bodies(&self, model: &Model) -> Result<(), KinematicsError> {
+        if self.S_JK.len() == model.len() {
+            Ok(())
+        } else {
+            Err(KinematicsError::WrongLength {
+                what: "orientations",
+                expected: model.len(),
+                found: self.S_JK.len(),
+                bodies: model.len(),
+            })
+        }
     }
 }

@@ -15,14 +15,7 @@ pub fn update_positions(
     data: &mut Data,
 ) -> Result<(), KinematicsError> {
     data.check(model)?;
-    if cfg.S_JK.len() != model.len() {
-        return Err(KinematicsError::WrongLength {
-            what: "orientations",
-            expected: model.len(),
-            found: cfg.S_JK.len(),
-            bodies: model.len(),
-        });
-    }
+    cfg.check_bodies(model)?;
     update_positions_unchecked(model, cfg, data);
     Ok(())
 }
