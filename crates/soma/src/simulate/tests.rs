@@ -65,16 +65,21 @@ fn simulate(
     (mem, out)
 }
 
+/// The default contact set and the body lying flat (face up, turned -90° about Y, 1 mrad
+/// short of it), O1 `height` m up, at rest.
+fn lying_flat(m: &Model, height: f64) -> (Setup, Configuration) {
+    let mut s = setup(m);
+    s.contacts = default_spheres(m);
+    let mut q = vec![0.0; 3 * m.len() + 3];
+    q[2] = height;
+    q[4] = -std::f64::consts::FRAC_PI_2 + 1e-3;
+    (s, Configuration::from_coordinates(m, &q).unwrap())
+}
+
 #[test]
 fn drop_follows_free_fall_until_contact() {
     let m = male();
-    let mut s = setup(&m);
-    s.contacts = default_spheres(&m);
-    // Lying flat (face up, turned -90° about Y), mass centre 1 m up, at rest.
-    let mut q = vec![0.0; 54];
-    q[2] = 1.0;
-    q[4] = -std::f64::consts::FRAC_PI_2 + 1e-3;
-    let cfg = Configuration::from_coordinates(&m, &q).unwrap();
+    let (s, cfg) = lying_flat(&m, 1.0);
     let (mem, out) = simulate(&m, &s, &cfg, &vec![0.0; 54], 0.6, 200.0, tight());
     assert!(matches!(out, Outcome::Completed { .. }), "{out:?}");
     let z0 = mem.mass_center[0].z;
@@ -586,12 +591,7 @@ fn samples_carry_rates_only_when_asked() {
         }
     }
     let m = male();
-    let mut s = setup(&m);
-    s.contacts = default_spheres(&m);
-    let mut q = vec![0.0; 54];
-    q[2] = 0.2;
-    q[4] = -std::f64::consts::FRAC_PI_2 + 1e-3;
-    let cfg = Configuration::from_coordinates(&m, &q).unwrap();
+    let (s, cfg) = lying_flat(&m, 0.2);
     let settings = RunSettings {
         duration: 0.1,
         output_rate: 100.0,
