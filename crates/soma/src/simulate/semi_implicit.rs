@@ -88,10 +88,10 @@ pub(crate) fn advance(
 /// step's accelerations and length, and the proposed next step. Allocated once per run.
 pub(crate) struct StepControl {
     tol: Tolerances,
-    /// The accelerations ẏ of the last step (from its evaluation), and its length, s.
+    /// The accelerations ẏ of the last step (from its evaluation), and its length, s (0
+    /// before the first step).
     a_prev: Vec<f64>,
     h_prev: f64,
-    started: bool,
     /// The proposed next step, s.
     pub(crate) h: f64,
 }
@@ -103,18 +103,17 @@ impl StepControl {
             tol,
             a_prev: vec![0.0; speeds],
             h_prev: 0.0,
-            started: false,
             h: tol.max_step.min(1e-3).max(tol.min_step),
         }
     }
 
     /// After a step of length `h` that took the speeds to `y` with the accelerations `a`:
-    /// the step's error estimate (0 for the first step, which has nothing to compare with),
-    /// and the next proposal. `shortened`: the step was cut to end at an output time; then a
-    /// growth the estimate allows is not taken from the shortened length.
-    pub(crate) fn update(&mut self, a: &[f64], y: &[f64], h: f64, shortened: bool) -> f64 {
+    /// the next proposal, from the step's error estimate (none for the first step, which has
+    /// nothing to compare with). `shortened`: the step was cut to end at an output time; then
+    /// a growth the estimate allows is not taken from the shortened length.
+    pub(crate) fn update(&mut self, a: &[f64], y: &[f64], h: f64, shortened: bool) {
         let mut err: f64 = 0.0;
-        if self.started {
+        if self.h_prev > 0.0 {
             let k = 0.5 * h * h / self.h_prev;
             for ((&al, &pl), &yl) in a.iter().zip(&self.a_prev).zip(y) {
                 // The speed before the step is y - h a.
@@ -124,7 +123,6 @@ impl StepControl {
         }
         self.a_prev.copy_from_slice(a);
         self.h_prev = h;
-        self.started = true;
         let factor = if err > 0.0 {
             (0.9 / err.sqrt()).clamp(0.2, 2.0)
         } else {
@@ -133,7 +131,6 @@ impl StepControl {
         if !shortened || factor < 1.0 {
             self.h = (h * factor).clamp(self.tol.min_step, self.tol.max_step);
         }
-        err
     }
 
     /// The step to take from t towards the output time `to`, and whether it ends there: the
