@@ -81,17 +81,23 @@ pub fn simulate(
         output_rate: sc.settings.output_rate,
         duration: sc.settings.duration,
     };
-    let mut folder = OutputFolder::create(out, &sc.model, &info)?;
+    // Ctrl-C, SIGTERM and SIGHUP (the `termination` feature of ctrlc) stop the run at the next
+    // step, which then finishes its files. Set before the folder is created, so that no signal
+    // finds the default action (an exit that leaves `.partial` files).
     let stop = Arc::new(AtomicBool::new(false));
     {
         let stop = stop.clone();
-        // A second Ctrl-C while the first is being handled ends the process the usual way.
+        let dir = out.to_path_buf();
+        // A second signal while the first is being handled ends the process at once, without
+        // the files of this run.
         let _ = ctrlc::set_handler(move || {
             if stop.swap(true, Ordering::SeqCst) {
+                soma::simulate::output::remove_unfinished(&dir);
                 std::process::exit(130);
             }
         });
     }
+    let mut folder = OutputFolder::create(out, &sc.model, &info)?;
     let bar = if !quiet && std::io::stderr().is_terminal() {
         let b = indicatif::ProgressBar::new(1000);
         b.set_style(

@@ -8,8 +8,16 @@
 //! Every file is written completely or not at all. While a run goes on, rows go to
 //! `<name>.partial` files in the folder; [`OutputFolder::finish`] flushes, syncs and renames each
 //! to its final name, and writes the plots and summaries through a temporary file and a rename
-//! too (`summary.json` last, so its presence means the folder is complete). A process that dies
-//! before `finish` leaves only `.partial` files, never a truncated final file.
+//! too (`summary.json` last, so its presence means the folder is complete). A run that fails
+//! (a write error such as a full disk, or an [`OutputFolder`] dropped without `finish`) removes
+//! its `.partial` files; a process killed outright leaves only `.partial` files, never a
+//! truncated final file, and the next run into the folder removes them.
+//!
+//! One run writes into a folder at a time: [`OutputFolder::create`] takes an exclusive lock on
+//! the folder's [`LOCK_FILE`] (an advisory `flock`, released by the system however the process
+//! ends) holding the run's process id, and a second run into the locked folder is refused with
+//! [`OutputError::Locked`], naming the folder and the other run's process id. The lock file is
+//! removed when the run ends.
 //!
 //! The output is reproducible: numbers are formatted with a fixed format (`{:.9e}`, times
 //! `{:.9}`), nothing holds a timestamp or a host name, and the same samples give byte-identical
@@ -29,10 +37,14 @@ use nalgebra::Vector3;
 use plotters::prelude::*;
 use serde::Serialize;
 use std::fmt::Write as _;
-use std::fs::{self, File};
+use std::fs::{self, File, OpenOptions};
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
+
+/// The lock file of a folder being written ([`OutputFolder::create`]); it holds the writing
+/// process's id and is removed when the run ends.
+pub const LOCK_FILE: &str = ".soma-simulate.lock";
 
 /// At most this many points are kept (and drawn) per plotted series.
 pub const PLOT_POINTS: usize = 2000;
@@ -119,7 +131,7 @@ pub struct RunInfo {
 pub enum RunStatus {
     /// It ran for the whole duration.
     Completed,
-    /// It was stopped by the user (Ctrl-C) at time `at`, s.
+    /// It was stopped by the user (Ctrl-C) or a termination signal at time `at`, s.
     Interrupted {
         /// Simulated time when it stopped, s.
         #[serde(rename = "at_s")]
@@ -172,14 +184,33 @@ pub enum OutputError {
         /// The encoder's message.
         message: String,
     },
-    /// An earlier write failed, so the streamed files may miss rows: they are left as
-    /// `.partial` files and not renamed.
-    #[error("{}: an earlier write failed ({message}); the partial files are kept as they are", .path.display())]
+    /// An earlier write failed, so the streamed files may miss rows: they are not renamed,
+    /// and their `.partial` files are removed.
+    #[error("{}: an earlier write failed ({message}); the partial files are removed", .path.display())]
     Incomplete {
         /// The file whose write failed.
         path: PathBuf,
         /// The earlier error.
         message: String,
+    },
+    /// Another run holds the folder's lock ([`LOCK_FILE`]): one run writes into a folder at a
+    /// time.
+    #[error("{}: another soma run ({}) is writing into this results folder (lock file {}); one run writes into a folder at a time: wait for it to end or choose another folder", .path.display(), .pid.map_or_else(|| "process id unknown".to_string(), |p| format!("process {p}")), .lock.display())]
+    Locked {
+        /// The folder.
+        path: PathBuf,
+        /// The lock file.
+        lock: PathBuf,
+        /// The other run's process id, when its lock file names it.
+        pid: Option<u32>,
+    },
+    /// A folder name that cannot be a results folder, e.g. an empty one.
+    #[error("results folder \"{}\": {problem}", .path.display())]
+    Folder {
+        /// The folder as given.
+        path: PathBuf,
+        /// What is wrong.
+        problem: String,
     },
 }
 
@@ -388,6 +419,105 @@ fn write_atomic(dir: &Path, name: &str, bytes: &[u8]) -> Result<(), OutputError>
     fs::rename(&partial, &path).map_err(|e| io_err(&path, "rename into", e))
 }
 
+/// The exclusive lock of a folder being written: an advisory lock on [`LOCK_FILE`], which
+/// holds the process id. Dropping it removes the file (while still locked), then unlocks.
+struct FolderLock {
+    path: PathBuf,
+    _file: File,
+}
+
+impl FolderLock {
+    /// Lock `dir`, or name the run that holds it.
+    fn acquire(dir: &Path) -> Result<FolderLock, OutputError> {
+        let path = dir.join(LOCK_FILE);
+        loop {
+            let mut file = OpenOptions::new()
+                .read(true)
+                .write(true)
+                .create(true)
+                .truncate(false)
+                .open(&path)
+                .map_err(|e| io_err(&path, "create the lock file", e))?;
+            match file.try_lock() {
+                Ok(()) => {}
+                Err(fs::TryLockError::WouldBlock) => {
+                    let mut text = String::new();
+                    let _ = io::Read::read_to_string(&mut file, &mut text);
+                    return Err(OutputError::Locked {
+                        path: dir.to_path_buf(),
+                        lock: path,
+                        pid: text.trim().parse().ok(),
+                    });
+                }
+                // A file system without locks: write unlocked rather than not at all.
+                Err(fs::TryLockError::Error(e)) if e.kind() == io::ErrorKind::Unsupported => {}
+                Err(fs::TryLockError::Error(e)) => return Err(io_err(&path, "lock", e)),
+            }
+            // The run that held the lock may have removed the file between our open and our
+            // lock: then the lock is on a file no longer in the folder, and we start again.
+            if !same_file(&file, &path) {
+                continue;
+            }
+            file.set_len(0)
+                .and_then(|()| file.write_all(format!("{}\n", std::process::id()).as_bytes()))
+                .map_err(|e| io_err(&path, "write", e))?;
+            return Ok(FolderLock { path, _file: file });
+        }
+    }
+}
+
+impl Drop for FolderLock {
+    fn drop(&mut self) {
+        let _ = fs::remove_file(&self.path);
+    }
+}
+
+/// Whether the open `file` is the file now at `path`.
+#[cfg(unix)]
+fn same_file(file: &File, path: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    match (file.metadata(), fs::metadata(path)) {
+        (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
+        _ => false,
+    }
+}
+
+#[cfg(not(unix))]
+fn same_file(_: &File, path: &Path) -> bool {
+    path.exists()
+}
+
+/// Remove the `.partial` files of the names a results folder writes, and its [`LOCK_FILE`]:
+/// what a run leaves when it ends without [`OutputFolder::finish`]. Best effort (errors are
+/// ignored). For a process about to exit without unwinding (e.g. on a second Ctrl-C); an
+/// [`OutputFolder`] dropped without `finish` does the same by itself.
+pub fn remove_unfinished(dir: &Path) {
+    remove_partials(dir);
+    let _ = fs::remove_file(dir.join(LOCK_FILE));
+}
+
+fn remove_partials(dir: &Path) {
+    for name in FILES.iter().map(|f| f.0).chain([MOT_BODY]) {
+        let _ = fs::remove_file(dir.join(format!("{name}.partial")));
+    }
+}
+
+/// Removes the folder's `.partial` files when dropped unless `done`, then releases the lock.
+/// The last field of [`OutputFolder`], so the streams are closed first.
+struct Cleanup {
+    dir: PathBuf,
+    done: bool,
+    _lock: FolderLock,
+}
+
+impl Drop for Cleanup {
+    fn drop(&mut self) {
+        if !self.done {
+            remove_partials(&self.dir);
+        }
+    }
+}
+
 /// A value in the files' number format (`{:.9e}`), after the separator `sep`.
 fn push_num(line: &mut Vec<u8>, sep: u8, v: f64) {
     let v = v + 0.0; // -0 is written as 0
@@ -562,6 +692,8 @@ pub struct OutputFolder {
     stats: Stats,
     plots: Plots,
     broken: Option<(PathBuf, String)>,
+    /// Removes the `.partial` files unless finished, and holds the folder's lock.
+    cleanup: Cleanup,
 }
 
 impl std::fmt::Debug for OutputFolder {
@@ -578,11 +710,24 @@ const CONTACTS_TOTAL_HEADER: &str = ",total.fx_N,total.fy_N,total.fz_N\n";
 const MOT_BODY: &str = "trajectory.mot.body";
 
 impl OutputFolder {
-    /// Create (or reuse) the folder `dir` and start the streamed files. Files of an earlier
-    /// run with the names this folder writes (and their `.partial` files) are removed first,
-    /// so that a folder never mixes two runs; other files are left alone.
+    /// Create (or reuse) the folder `dir`, lock it ([`LOCK_FILE`]; [`OutputError::Locked`] when
+    /// another run holds it) and start the streamed files. Files of an earlier run with the
+    /// names this folder writes (and their `.partial` files) are removed first, so that a
+    /// folder never mixes two runs; other files are left alone. An empty `dir` (which would
+    /// mean the current folder) is refused.
     pub fn create(dir: &Path, model: &Model, info: &RunInfo) -> Result<OutputFolder, OutputError> {
+        if dir.as_os_str().is_empty() {
+            return Err(OutputError::Folder {
+                path: dir.to_path_buf(),
+                problem: "an empty name would mean the current folder, whose files of these names would be replaced; name a folder".into(),
+            });
+        }
         fs::create_dir_all(dir).map_err(|e| io_err(dir, "create the folder", e))?;
+        let cleanup = Cleanup {
+            dir: dir.to_path_buf(),
+            done: false,
+            _lock: FolderLock::acquire(dir)?,
+        };
         for name in FILES.iter().map(|f| f.0).chain([MOT_BODY]) {
             for p in [dir.join(name), dir.join(format!("{name}.partial"))] {
                 match fs::remove_file(&p) {
@@ -698,6 +843,7 @@ impl OutputFolder {
             stats,
             plots,
             broken: None,
+            cleanup,
         })
     }
 
@@ -980,6 +1126,7 @@ impl OutputFolder {
             momentum,
             stats,
             plots,
+            mut cleanup,
             ..
         } = self;
         let mut contacts = contacts;
@@ -1059,6 +1206,8 @@ impl OutputFolder {
         if let Ok(d) = File::open(&dir) {
             let _ = d.sync_all();
         }
+        cleanup.done = true;
+        drop(cleanup);
         Ok(summary)
     }
 }
