@@ -1735,6 +1735,127 @@ pub fn summary_text(s: &Summary) -> String {
 mod tests {
     use super::*;
 
+    fn temp_folder(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("soma-output-{name}-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&d);
+        d
+    }
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = fs::read_dir(dir)
+            .map(|r| {
+                r.filter_map(|e| e.ok())
+                    .map(|e| e.file_name().to_string_lossy().into_owned())
+                    .collect()
+            })
+            .unwrap_or_default();
+        v.sort();
+        v
+    }
+
+    /// Record `count` samples of the body at rest in the reference posture.
+    fn record_rest(out: &mut OutputFolder, model: &Model, count: usize) -> Result<(), OutputError> {
+        let n = 3 * model.len() + 3;
+        let zeros = vec![0.0; n];
+        for i in 0..count {
+            out.record(&Sample {
+                t: i as f64 * 0.01,
+                q: &zeros,
+                y: &zeros,
+                ydot: &[],
+                joint_moments: &zeros,
+                driver_moments: &[],
+                contacts: &[],
+                energy: Default::default(),
+                mass_center: Vector3::zeros(),
+                linear_momentum: Vector3::zeros(),
+                angular_momentum: Vector3::zeros(),
+                singular: &[],
+            })?;
+        }
+        Ok(())
+    }
+
+    fn male() -> Model {
+        crate::anthropometry::load_builtin("huston-male-50")
+            .expect("built in")
+            .expect("parses")
+    }
+
+    #[test]
+    fn disk_full_removes_the_partial_files() {
+        // An injected write error (the trajectory's writer is a read-only handle of its own
+        // partial file, so every flush fails as a full disk's would): the run's error names
+        // the file, `finish` refuses, and neither a `.partial` file nor the lock is left.
+        let dir = temp_folder("write-error");
+        let m = male();
+        let mut out = OutputFolder::create(&dir, &m, &RunInfo::default()).expect("created");
+        let read_only = File::open(&out.trajectory.partial).expect("open");
+        out.trajectory.w = BufWriter::with_capacity(16, read_only);
+        let err = record_rest(&mut out, &m, 3).expect_err("the write fails");
+        assert!(
+            err.to_string().contains("trajectory.csv.partial"),
+            "{err}"
+        );
+        let again = record_rest(&mut out, &m, 1).expect_err("broken");
+        assert!(matches!(again, OutputError::Incomplete { .. }), "{again}");
+        let end = out.finish(RunStatus::Completed).expect_err("incomplete");
+        assert!(end.to_string().contains("the partial files are removed"), "{end}");
+        assert_eq!(names(&dir), Vec::<String>::new(), "nothing is left");
+        let _ = fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn an_output_folder_dropped_without_finish_removes_its_partial_files() {
+        let dir = temp_folder("dropped");
+        let m = male();
+        let mut out = OutputFolder::create(&dir, &m, &RunInfo::default()).expect("created");
+        record_rest(&mut out, &m, 5).expect("recorded");
+        let during = names(&dir);
+        assert!(during.contains(&LOCK_FILE.to_string()), "{during:?}");
+        assert!(during.iter().any(|n| n.ends_with(".partial")), "{during:?}");
+        drop(out);
+        assert_eq!(names(&dir), Vec::<String>::new());
+        let _ = fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_second_run_into_a_locked_folder_is_refused() {
+        let dir = temp_folder("locked");
+        let m = male();
+        let mut first = OutputFolder::create(&dir, &m, &RunInfo::default()).expect("created");
+        record_rest(&mut first, &m, 4).expect("recorded");
+        let err = OutputFolder::create(&dir, &m, &RunInfo::default()).expect_err("locked");
+        match &err {
+            OutputError::Locked { path, pid, .. } => {
+                assert_eq!(path, &dir);
+                assert_eq!(*pid, Some(std::process::id()));
+            }
+            other => panic!("{other}"),
+        }
+        let text = err.to_string();
+        assert!(text.contains(&dir.display().to_string()), "{text}");
+        assert!(text.contains(&format!("process {}", std::process::id())), "{text}");
+        // The refused run touched nothing of the first one.
+        let s = first.finish(RunStatus::Completed).expect("finished");
+        assert_eq!(s.samples, 4);
+        let rows = fs::read_to_string(dir.join("trajectory.csv")).expect("csv");
+        assert_eq!(rows.lines().count(), 5);
+        assert!(!dir.join(LOCK_FILE).exists(), "the lock file is removed");
+        // Unlocked: the next run may write.
+        let next = OutputFolder::create(&dir, &m, &RunInfo::default()).expect("unlocked");
+        next.finish(RunStatus::Completed).expect("finished");
+        let _ = fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn an_empty_output_folder_name_is_refused() {
+        let err = OutputFolder::create(Path::new(""), &male(), &RunInfo::default())
+            .expect_err("refused");
+        assert!(matches!(err, OutputError::Folder { .. }), "{err}");
+        assert!(err.to_string().contains("current folder"), "{err}");
+    }
+
     #[test]
     fn envelope_is_bounded_and_keeps_peaks() {
         let mut e = Envelope::new();
