@@ -11,6 +11,7 @@ pub mod scenario;
 mod sci;
 pub mod semi_implicit;
 pub mod system;
+pub mod work;
 
 pub use record::{ContactSample, EnergySample, Memory, Recorder, Sample};
 pub use run::{run, Method, Outcome, RunSettings};
@@ -18,6 +19,7 @@ pub use scenario::{
     load_scenario, parse_scenario, Scenario, ScenarioError, BUILTIN_SCENARIOS, DEFAULT_SCENARIO,
 };
 pub use system::{Driver, Setup, SimError, System, TimedLoad, MAX_SPEED};
+pub use work::{estimate_work, WorkError, WorkEstimate, WorkLimits};
 
 #[cfg(test)]
 mod tests;

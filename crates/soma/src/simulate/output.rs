@@ -46,6 +46,22 @@ use thiserror::Error;
 /// process's id and is removed when the run ends.
 pub const LOCK_FILE: &str = ".soma-simulate.lock";
 
+/// The bytes of one number in the streamed files, with its separator, for estimates
+/// ([`crate::simulate::work`]): `-1.234567890e-1,` (a sign, ten digits, the point, the
+/// exponent's letter, sign and digit, the separator) is 16; times are shorter, exponents of two
+/// digits longer.
+pub const BYTES_PER_NUMBER: f64 = 16.0;
+
+/// The numbers in one row of all the streamed files together, the times included, for a model
+/// of `bodies` bodies (3N+3 = n coordinates) and `contacts` contact spheres:
+/// `trajectory.csv` 1 + 2n, `trajectory.mot` 1 + n, `joint_moments.csv` 1 + 2n,
+/// `contacts.csv` 1 + 7 per contact + 3, `energy.csv` 6, `momentum.csv` 11. It follows the
+/// headers [`OutputFolder::create`] writes (a test compares it with a run's files).
+pub fn numbers_per_row(bodies: usize, contacts: usize) -> usize {
+    let n = 3 * bodies + 3;
+    (1 + 2 * n) + (1 + n) + (1 + 2 * n) + (1 + 7 * contacts + 3) + 6 + 11
+}
+
 /// At most this many points are kept (and drawn) per plotted series.
 pub const PLOT_POINTS: usize = 2000;
 

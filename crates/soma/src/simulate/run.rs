@@ -67,10 +67,21 @@ impl RunSettings {
 
 /// [`RunSettings::fixed_step`] for a requested `step` and `output_rate`.
 fn fitted_step(step: f64, output_rate: f64) -> (f64, usize) {
-    let dt_out = 1.0 / output_rate;
+    let m = steps_per_output(step, output_rate);
+    (1.0 / output_rate / m, m as usize)
+}
+
+/// The whole number m of fixed steps per output interval for a requested `step` (s) and
+/// `output_rate` (Hz): the least that makes a step of at most `step`. As a float, so that an
+/// absurd request does not overflow ([`super::work`] estimates with it).
+pub(crate) fn steps_per_output(step: f64, output_rate: f64) -> f64 {
     // The tolerance keeps a step that divides the interval up to rounding whole.
-    let m = ((dt_out / step) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
-    (dt_out / m as f64, m)
+    ((1.0 / output_rate / step) * (1.0 - 1e-12)).ceil().max(1.0)
+}
+
+/// The number of fixed steps of length `h` (the last one shorter) that end at `duration`, s.
+pub(crate) fn fixed_steps(duration: f64, h: f64) -> f64 {
+    ((duration / h) * (1.0 - 1e-12)).ceil().max(1.0)
 }
 
 /// How a run ended.
@@ -445,7 +456,7 @@ pub fn run<R: Recorder>(
         Method::Rk4 { step } | Method::SemiImplicitEuler { step } => {
             let implicit = matches!(settings.method, Method::SemiImplicitEuler { .. });
             let (h0, per_out) = fitted_step(step, settings.output_rate);
-            let total = ((settings.duration / h0) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
+            let total = fixed_steps(settings.duration, h0) as usize;
             for i in 0..total {
                 // The last step ends at the duration.
                 let last_step = i + 1 == total;
