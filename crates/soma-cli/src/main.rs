@@ -144,6 +144,12 @@ enum Command {
         /// Override the scenario's duration, s.
         #[arg(long, allow_hyphen_values = true)]
         duration: Option<f64>,
+        /// Refuse a run whose results files are estimated larger than this, GB (1e9 bytes).
+        #[arg(long, default_value_t = 4.0, allow_hyphen_values = true)]
+        max_output_gb: f64,
+        /// Refuse a run estimated to take more integration steps than this.
+        #[arg(long, default_value_t = 1e9, allow_hyphen_values = true)]
+        max_steps: f64,
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
@@ -363,6 +369,8 @@ fn run(command: Command) -> Result<(String, u8), CliError> {
             scenario,
             out,
             duration,
+            max_output_gb,
+            max_steps,
             quiet,
             list,
         } => {
@@ -375,6 +383,10 @@ fn run(command: Command) -> Result<(String, u8), CliError> {
                     .unwrap_or(soma::simulate::DEFAULT_SCENARIO),
                 Path::new(&out),
                 duration,
+                simulate::Limits {
+                    max_output_gb,
+                    max_steps,
+                },
                 quiet,
             )?;
             return Ok((r.text, r.code));

@@ -2,7 +2,10 @@
 
 use crate::CliError;
 use soma::simulate::output::{summary_text, OutputFolder, RunInfo, RunStatus};
-use soma::simulate::{load_scenario, run, Method, Outcome, BUILTIN_SCENARIOS, DEFAULT_SCENARIO};
+use soma::simulate::{
+    estimate_work, load_scenario, run, Method, Outcome, WorkLimits, BUILTIN_SCENARIOS,
+    DEFAULT_SCENARIO,
+};
 use std::io::IsTerminal;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -30,13 +33,32 @@ pub fn list() -> String {
     s
 }
 
-/// Run a scenario into `out`.
+/// The limits of `--max-output-gb` and `--max-steps`.
+pub struct Limits {
+    /// The largest results files, GB (1e9 bytes).
+    pub max_output_gb: f64,
+    /// The most integration steps.
+    pub max_steps: f64,
+}
+
+/// Run a scenario into `out`, unless its estimated cost exceeds `limits`.
 pub fn simulate(
     scenario: &str,
     out: &Path,
     duration: Option<f64>,
+    limits: Limits,
     quiet: bool,
 ) -> Result<Report, CliError> {
+    for (flag, v) in [
+        ("--max-output-gb", limits.max_output_gb),
+        ("--max-steps", limits.max_steps),
+    ] {
+        if !(v > 0.0) {
+            return Err(CliError(format!(
+                "{flag} {v}: must be a positive number (inf for no limit)"
+            )));
+        }
+    }
     let mut sc = load_scenario(scenario)?;
     if let Some(d) = duration {
         if !(d.is_finite() && d > 0.0) {
@@ -45,6 +67,27 @@ pub fn simulate(
             )));
         }
         sc.settings.duration = d;
+    }
+    let estimate = estimate_work(&sc.model, &sc.setup, &sc.settings);
+    let work_limits = WorkLimits {
+        max_bytes: limits.max_output_gb * 1e9,
+        max_steps: limits.max_steps,
+    };
+    if let Err(e) = estimate.check(&sc.settings, &work_limits) {
+        let given = match duration {
+            Some(_) => " with --duration".to_string(),
+            None => String::new(),
+        };
+        let flag = match e {
+            soma::simulate::WorkError::Output { .. } => {
+                "; allow it with --max-output-gb GB, or lower output_rate or the duration"
+            }
+            soma::simulate::WorkError::Steps { .. } => {
+                "; allow it with --max-steps N, or lengthen the step or shorten the duration"
+            }
+            soma::simulate::WorkError::MinStep { .. } => "",
+        };
+        return Err(CliError(format!("scenario {scenario}{given}: {e}{flag}")));
     }
     // The step taken: the requested one, or less so that each output time ends a step.
     let fixed = |step: f64| match sc.settings.fixed_step() {
@@ -148,10 +191,13 @@ pub fn simulate(
             format!("failed: {error}"),
         ),
         Err(e) => {
-            // The recorder failed (e.g. a full disk): keep what can be kept.
+            // The recorder failed (e.g. a full disk): its rows are incomplete, and the folder
+            // removes its `.partial` files as it is dropped.
             let at = folder.samples();
-            let _ = folder.finish(RunStatus::Failed { at: 0.0, message: e.to_string() });
-            return Err(CliError(format!("{e} (after {at} samples)")));
+            drop(folder);
+            return Err(CliError(format!(
+                "{e} (after {at} samples; the unfinished .partial files were removed)"
+            )));
         }
     };
     let summary = folder.finish(status)?;

@@ -936,49 +936,314 @@ fn simulation_is_reproducible() {
     assert_eq!(a, b);
 }
 
-#[test]
-fn ctrl_c_keeps_a_valid_result() {
-    let dir = std::env::temp_dir().join(format!("soma-ctrlc-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+/// Start a long `self-rotation` run into `dir` (allowed past the default output limit) and wait
+/// until it holds the folder's lock.
+fn start_long_run(dir: &std::path::Path) -> std::process::Child {
     let child = Command::new(env!("CARGO_BIN_EXE_soma"))
         .args([
             "simulate",
             "self-rotation",
             "--duration",
             "100000",
+            "--max-output-gb",
+            "inf",
             "--quiet",
             "--out",
         ])
-        .arg(&dir)
+        .arg(dir)
         .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    // Let it run, then interrupt it the way a terminal does.
-    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let lock = dir.join(".soma-simulate.lock");
+    let started = std::time::Instant::now();
+    while !std::fs::read_to_string(&lock).is_ok_and(|t| t.ends_with('\n')) {
+        assert!(
+            started.elapsed().as_secs() < 30,
+            "the run never locked its folder"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child
+}
+
+fn signal(child: &std::process::Child, name: &str) {
     let status = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
+        .args([&format!("-{name}"), &child.id().to_string()])
         .status()
         .unwrap();
     assert!(status.success());
+}
+
+/// The files of `dir`, sorted.
+fn files_of(dir: &std::path::Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .map(|r| {
+            r.filter_map(|e| e.ok())
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect()
+        })
+        .unwrap_or_default();
+    v.sort();
+    v
+}
+
+/// The folder holds one coherent run: the summary's samples are the rows of every CSV file and
+/// the .mot's nRows and rows; no .partial file and no lock are left.
+fn assert_one_coherent_run(dir: &std::path::Path) -> serde_json::Value {
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let samples = summary["samples"].as_u64().unwrap() as usize;
+    assert!(samples > 3, "{samples} samples");
+    for csv in [
+        "trajectory.csv",
+        "joint_moments.csv",
+        "contacts.csv",
+        "energy.csv",
+        "momentum.csv",
+    ] {
+        let rows = std::fs::read_to_string(dir.join(csv))
+            .unwrap()
+            .lines()
+            .count();
+        assert_eq!(rows, samples + 1, "{csv}");
+    }
+    let mot = std::fs::read_to_string(dir.join("trajectory.mot")).unwrap();
+    let (head, body) = mot.split_once("endheader\n").unwrap();
+    assert!(head.contains(&format!("nRows={samples}\n")), "{head}");
+    assert_eq!(body.lines().count(), samples + 1, "header line and rows");
+    let left: Vec<String> = files_of(dir)
+        .into_iter()
+        .filter(|f| f.ends_with(".partial") || f.ends_with(".lock"))
+        .collect();
+    assert!(left.is_empty(), "left: {left:?}");
+    summary
+}
+
+/// Interrupt a long run with `sig` the way a terminal or a service manager does: exit 130,
+/// the files up to then complete, no .partial left.
+fn interrupted_run_keeps_a_valid_result(sig: &str) {
+    let dir = std::env::temp_dir().join(format!("soma-{sig}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let child = start_long_run(&dir);
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    signal(&child, sig);
     let out = child.wait_with_output().unwrap();
     assert_eq!(
         out.status.code(),
         Some(130),
-        "{}",
-        String::from_utf8_lossy(&out.stdout)
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
     );
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let summary = assert_one_coherent_run(&dir);
     assert_eq!(summary["status"]["state"], "interrupted", "{summary}");
-    let rows = std::fs::read_to_string(dir.join("trajectory.csv"))
-        .unwrap()
-        .lines()
-        .count();
-    assert!(rows > 3, "{rows} rows");
-    let partial = std::fs::read_dir(&dir)
-        .unwrap()
-        .filter_map(|e| e.ok())
-        .any(|e| e.file_name().to_string_lossy().ends_with(".partial"));
-    assert!(!partial, "a .partial file was left");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn ctrl_c_keeps_a_valid_result() {
+    interrupted_run_keeps_a_valid_result("INT");
+}
+
+#[test]
+fn sigterm_keeps_a_valid_result() {
+    interrupted_run_keeps_a_valid_result("TERM");
+}
+
+#[test]
+fn two_runs_into_one_out_folder_the_second_is_refused() {
+    // A run holds the folder; a second one started meanwhile is refused at once, naming the
+    // folder and the first run's process id, and the folder keeps one coherent run.
+    let dir = std::env::temp_dir().join(format!("soma-two-runs-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let first = start_long_run(&dir);
+    let started = std::time::Instant::now();
+    let second = Command::new(env!("CARGO_BIN_EXE_soma"))
+        .args(["simulate", "fall", "--duration", "3", "--quiet", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let waited = started.elapsed();
+    let err = String::from_utf8_lossy(&second.stderr);
+    assert_eq!(second.status.code(), Some(1), "{err}");
+    assert!(waited.as_secs_f64() < 2.0, "refused within {waited:?}");
+    assert!(err.contains(&dir.display().to_string()), "{err}");
+    assert!(err.contains(&format!("process {}", first.id())), "{err}");
+    assert!(
+        err.contains("one run writes into a folder at a time"),
+        "{err}"
+    );
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    signal(&first, "TERM");
+    let out = first.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(130));
+    let summary = assert_one_coherent_run(&dir);
+    assert_eq!(summary["run"]["scenario"], "self-rotation");
+    // Unlocked: the next run may write, and replaces the folder's run by its own.
+    let third = soma(&[
+        "simulate",
+        "fall",
+        "--duration",
+        "0.1",
+        "--quiet",
+        "--out",
+        &dir.display().to_string(),
+    ]);
+    assert!(third.starts_with("exit: 0"), "{third}");
+    let summary = assert_one_coherent_run(&dir);
+    assert_eq!(summary["samples"], 11);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn disk_full_leaves_no_partial_files() {
+    // A 200 kB tmpfs: the fall's files (about 2 MB) cannot fit. Needs the right to mount.
+    let base = std::env::temp_dir().join(format!("soma-disk-full-{}", std::process::id()));
+    let _ = std::fs::create_dir_all(&base);
+    let mounted = Command::new("mount")
+        .args(["-t", "tmpfs", "-o", "size=200k", "tmpfs"])
+        .arg(&base)
+        .stderr(std::process::Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
+    if !mounted {
+        eprintln!("skipped: cannot mount a tmpfs here (not root?); the library test disk_full_removes_the_partial_files covers the cleanup");
+        let _ = std::fs::remove_dir_all(&base);
+        return;
+    }
+    let out_dir = base.join("out");
+    let out = soma(&[
+        "simulate",
+        "fall",
+        "--duration",
+        "3",
+        "--quiet",
+        "--out",
+        &out_dir.display().to_string(),
+    ]);
+    let files = files_of(&out_dir);
+    let free = Command::new("df")
+        .arg(&base)
+        .output()
+        .map(|o| String::from_utf8_lossy(&o.stdout).into_owned());
+    let _ = Command::new("umount").arg(&base).status();
+    let _ = std::fs::remove_dir_all(&base);
+    assert!(out.starts_with("exit: 1"), "{out}");
+    assert!(out.contains("No space left on device"), "{out}");
+    assert!(!out.contains("panicked"), "{out}");
+    assert_eq!(
+        out.lines()
+            .filter(|l| l.starts_with("soma: error:"))
+            .count(),
+        1,
+        "{out}"
+    );
+    assert!(
+        files
+            .iter()
+            .all(|f| !f.ends_with(".partial") && !f.ends_with(".lock")),
+        "{files:?} ({free:?})"
+    );
+}
+
+golden!(err_simulate_empty_out, "simulate", "drop", "--out", "");
+golden!(
+    err_simulate_output_rate_1e12,
+    "simulate",
+    "scenarios/output-rate-1e12.toml",
+    "--out",
+    "/tmp/soma-never"
+);
+golden!(
+    err_simulate_duration_1e12,
+    "simulate",
+    "drop",
+    "--duration",
+    "1e12",
+    "--out",
+    "/tmp/soma-never"
+);
+golden!(
+    err_simulate_rk4_step_1e_12,
+    "simulate",
+    "scenarios/rk4-step-1e-12.toml",
+    "--out",
+    "/tmp/soma-never"
+);
+golden!(
+    err_simulate_steps_1e_300,
+    "simulate",
+    "scenarios/steps-1e-300.toml",
+    "--out",
+    "/tmp/soma-never"
+);
+golden!(
+    err_simulate_min_step_1e_300,
+    "simulate",
+    "scenarios/min-step-1e-300.toml",
+    "--out",
+    "/tmp/soma-never"
+);
+
+#[test]
+fn empty_out_writes_nothing_into_the_current_folder() {
+    let fixtures = fixtures();
+    let before = files_of(&fixtures);
+    let out = soma(&["simulate", "drop", "--duration", "0.1", "--out", ""]);
+    assert!(out.starts_with("exit: 1"), "{out}");
+    assert_eq!(files_of(&fixtures), before);
+}
+
+#[test]
+fn work_limits_can_be_raised_explicitly() {
+    let dir = std::env::temp_dir().join(format!("soma-limits-{}", std::process::id()));
+    let d = dir.display().to_string();
+    let _ = std::fs::remove_dir_all(&dir);
+    // 2000 RK4 steps of 1e-12 s: over --max-steps 1000, within 1e4.
+    let args = [
+        "simulate",
+        "scenarios/rk4-step-1e-12.toml",
+        "--duration",
+        "2e-9",
+        "--quiet",
+        "--out",
+        &d,
+    ];
+    let refused = soma(&[&args[..], &["--max-steps", "1000"]].concat());
+    assert!(refused.starts_with("exit: 1"), "{refused}");
+    assert!(
+        refused.contains(
+            "2.0000e3 integration steps, more than the limit of 1e3; allow it with --max-steps N"
+        ),
+        "{refused}"
+    );
+    assert!(!dir.exists(), "a refused run creates no folder");
+    let allowed = soma(&[&args[..], &["--max-steps", "1e4"]].concat());
+    assert!(allowed.starts_with("exit: 0"), "{allowed}");
+    // The size limit likewise: a 0.5 s drop writes about 0.35 MB.
+    let small = [
+        "simulate",
+        "drop",
+        "--duration",
+        "0.5",
+        "--quiet",
+        "--out",
+        &d,
+    ];
+    let refused = soma(&[&small[..], &["--max-output-gb", "1e-4"]].concat());
+    assert!(refused.starts_with("exit: 1"), "{refused}");
+    assert!(
+        refused.contains("more than the limit of 0.0001 GB; allow it with --max-output-gb GB"),
+        "{refused}"
+    );
+    let allowed = soma(&[&small[..], &["--max-output-gb", "1e-3"]].concat());
+    assert!(allowed.starts_with("exit: 0"), "{allowed}");
+    let bad = soma(&[&small[..], &["--max-steps", "nan"]].concat());
+    assert!(
+        bad.contains("--max-steps NaN: must be a positive number"),
+        "{bad}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -1809,14 +1809,14 @@ mod tests {
         let read_only = File::open(&out.trajectory.partial).expect("open");
         out.trajectory.w = BufWriter::with_capacity(16, read_only);
         let err = record_rest(&mut out, &m, 3).expect_err("the write fails");
-        assert!(
-            err.to_string().contains("trajectory.csv.partial"),
-            "{err}"
-        );
+        assert!(err.to_string().contains("trajectory.csv.partial"), "{err}");
         let again = record_rest(&mut out, &m, 1).expect_err("broken");
         assert!(matches!(again, OutputError::Incomplete { .. }), "{again}");
         let end = out.finish(RunStatus::Completed).expect_err("incomplete");
-        assert!(end.to_string().contains("the partial files are removed"), "{end}");
+        assert!(
+            end.to_string().contains("the partial files are removed"),
+            "{end}"
+        );
         assert_eq!(names(&dir), Vec::<String>::new(), "nothing is left");
         let _ = fs::remove_dir_all(&dir);
     }
@@ -1851,7 +1851,10 @@ mod tests {
         }
         let text = err.to_string();
         assert!(text.contains(&dir.display().to_string()), "{text}");
-        assert!(text.contains(&format!("process {}", std::process::id())), "{text}");
+        assert!(
+            text.contains(&format!("process {}", std::process::id())),
+            "{text}"
+        );
         // The refused run touched nothing of the first one.
         let s = first.finish(RunStatus::Completed).expect("finished");
         assert_eq!(s.samples, 4);
@@ -1866,8 +1869,8 @@ mod tests {
 
     #[test]
     fn an_empty_output_folder_name_is_refused() {
-        let err = OutputFolder::create(Path::new(""), &male(), &RunInfo::default())
-            .expect_err("refused");
+        let err =
+            OutputFolder::create(Path::new(""), &male(), &RunInfo::default()).expect_err("refused");
         assert!(matches!(err, OutputError::Folder { .. }), "{err}");
         assert!(err.to_string().contains("current folder"), "{err}");
     }

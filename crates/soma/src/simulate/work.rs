@@ -250,7 +250,10 @@ mod tests {
     fn rk4_step_1e_12_is_refused_with_the_estimate() {
         let err = check("fall", |s| s.method = Method::Rk4 { step: 1e-12 }).expect_err("refused");
         let text = err.to_string();
-        assert!(matches!(err, WorkError::Steps { exact: true, .. }), "{text}");
+        assert!(
+            matches!(err, WorkError::Steps { exact: true, .. }),
+            "{text}"
+        );
         assert!(text.contains("integrator.step 1e-12 s"), "{text}");
         assert!(text.contains(": 3.0000e12 integration steps"), "{text}");
     }
@@ -269,7 +272,10 @@ mod tests {
             Method::SemiImplicitEulerAdaptive(tiny),
         ] {
             let err = check("fall", |s| s.method = method).expect_err("refused");
-            assert!(matches!(err, WorkError::Steps { exact: false, .. }), "{err}");
+            assert!(
+                matches!(err, WorkError::Steps { exact: false, .. }),
+                "{err}"
+            );
             assert!(err.to_string().contains("at least 3.0000e300"), "{err}");
         }
         // A reasonable largest step but a smallest one the end time cannot resolve.
@@ -281,12 +287,18 @@ mod tests {
         })
         .expect_err("refused");
         assert!(matches!(err, WorkError::MinStep { .. }), "{err}");
-        assert!(err.to_string().contains("integrator.min_step 1e-300 s"), "{err}");
+        assert!(
+            err.to_string().contains("integrator.min_step 1e-300 s"),
+            "{err}"
+        );
         // The defaults resolve.
         check("self-rotation", |s| s.duration = 1e3).expect("the default min_step resolves");
         assert_eq!(resolvable_step(1.0), f64::EPSILON);
         assert_eq!(3.0 + resolvable_step(3.0) / 2.0, 3.0);
-        assert!(3.0 - resolvable_step(3.0) / 2.0 + resolvable_step(3.0) > 3.0 - resolvable_step(3.0) / 2.0);
+        assert!(
+            3.0 - resolvable_step(3.0) / 2.0 + resolvable_step(3.0)
+                > 3.0 - resolvable_step(3.0) / 2.0
+        );
     }
 
     #[test]
@@ -300,10 +312,8 @@ mod tests {
                 ..sc.settings
             };
             let e = estimate_work(&sc.model, &sc.setup, &settings);
-            let dir = std::env::temp_dir().join(format!(
-                "soma-work-estimate-{name}-{}",
-                std::process::id()
-            ));
+            let dir = std::env::temp_dir()
+                .join(format!("soma-work-estimate-{name}-{}", std::process::id()));
             let _ = std::fs::remove_dir_all(&dir);
             let mut out = OutputFolder::create(&dir, &sc.model, &RunInfo::default()).unwrap();
             crate::simulate::run(
@@ -336,7 +346,10 @@ mod tests {
             }
             assert_eq!(numbers, e.numbers_per_row, "{name}");
             let ratio = bytes as f64 / e.bytes;
-            assert!((0.85..1.15).contains(&ratio), "{name}: {bytes} bytes, {ratio}");
+            assert!(
+                (0.85..1.15).contains(&ratio),
+                "{name}: {bytes} bytes, {ratio}"
+            );
             let _ = std::fs::remove_dir_all(&dir);
         }
     }
