@@ -118,6 +118,8 @@ pub fn simulate(
     let info = RunInfo {
         scenario: sc.name.clone(),
         model: sc.model.name().to_string(),
+        model_source: sc.model_source.source.clone(),
+        model_hash: sc.model_source.hash.clone(),
         description: sc.description.clone(),
         gravity: sc.setup.gravity,
         integrator,

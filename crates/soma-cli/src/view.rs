@@ -78,12 +78,12 @@ fn motion(args: &ViewArgs) -> Result<(Model, Motion), CliError> {
         }
         (None, Some(dir)) => {
             let folder = read_results(Path::new(dir))?;
-            let name = match (&args.model, &folder.model) {
-                (Some(m), _) => m.clone(),
-                (None, Some(m)) => m.clone(),
-                (None, None) => DEFAULT_MODEL.to_string(),
+            // The model the run used (its source and content hash are in summary.json),
+            // unless one is named.
+            let m = match &args.model {
+                Some(name) => crate::resolve_model(name)?,
+                None => folder.run_model()?,
             };
-            let m = crate::resolve_model(&name)?;
             let motion = folder.motion(&m)?;
             Ok((m, motion))
         }

@@ -572,3 +572,127 @@ fn err_view_motion_truncated() {
     insta::assert_snapshot!(soma(&d, &["view", "--motion", "bad.mot"]));
     assert!(!d.join("view.html").exists());
 }
+
+// ---- Issue 14: the viewer draws the model the run used ----
+
+/// `soma simulate` with an edited copy of `huston-male-50.toml` (same name, a heavier and
+/// broader chest) into `result-edited/`, in `d`.
+fn run_with_edited_model(d: &Path) -> PathBuf {
+    let male = fixtures().join("../../../../data/models/huston-male-50.toml");
+    let text = std::fs::read_to_string(male).unwrap();
+    let chest = "inertia = [0.0775, 0.05375, 0.0775]";
+    assert_eq!(text.matches(chest).count(), 1);
+    let edited = d.join("edited.toml");
+    std::fs::write(&edited, text.replace(chest, "inertia = [0.6, 0.2, 0.6]")).unwrap();
+    std::fs::write(
+        d.join("edited-fall.toml"),
+        "name = \"edited-fall\"\nmodel = \"edited.toml\"\nduration = 0.1\n",
+    )
+    .unwrap();
+    let out = soma(
+        d,
+        &[
+            "simulate",
+            "edited-fall.toml",
+            "--quiet",
+            "--out",
+            "result-edited",
+        ],
+    );
+    assert!(out.starts_with("exit: 0"), "{out}");
+    edited
+}
+
+#[test]
+fn view_result_draws_the_edited_model_the_run_used() {
+    let d = work("edited-model");
+    let edited = run_with_edited_model(&d);
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(d.join("result-edited/summary.json")).unwrap(),
+    )
+    .unwrap();
+    let abs = std::fs::canonicalize(&edited).unwrap();
+    assert_eq!(
+        std::fs::canonicalize(summary["run"]["model_source"].as_str().unwrap()).unwrap(),
+        abs
+    );
+    assert!(summary["run"]["model_hash"]
+        .as_str()
+        .unwrap()
+        .starts_with("fnv1a64:"));
+    let png = |model: Option<&str>, file: &str| {
+        let mut args = vec!["view"];
+        args.extend(model);
+        args.extend(["--result", "result-edited", "--png", file]);
+        let out = soma(&d, &args);
+        assert!(out.starts_with("exit: 0"), "{out}");
+        std::fs::read(d.join(file)).unwrap()
+    };
+    let stored = png(None, "stored.png");
+    let named = png(Some("edited.toml"), "named.png");
+    let builtin = png(Some("huston-male-50"), "builtin.png");
+    assert_eq!(stored, named, "drawn with the edited model the run used");
+    assert_ne!(stored, builtin, "not with the built-in geometry");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn view_result_refuses_a_model_file_changed_since_the_run() {
+    let d = work("changed-model");
+    let edited = run_with_edited_model(&d);
+    let summary = std::fs::read_to_string(d.join("result-edited/summary.json")).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&summary).unwrap();
+    let (source, hash) = (
+        v["run"]["model_source"].as_str().unwrap().to_string(),
+        v["run"]["model_hash"].as_str().unwrap().to_string(),
+    );
+    // Edited again after the run.
+    let text = std::fs::read_to_string(&edited).unwrap();
+    std::fs::write(&edited, text.replace("mass = 18.58", "mass = 20.58")).unwrap();
+    let out = soma(&d, &["view", "--result", "result-edited", "--png", "x.png"]);
+    assert!(out.starts_with("exit: 1"), "{out}");
+    assert!(out.contains("result-edited/summary.json"), "{out}");
+    assert!(out.contains(&source), "names the file: {out}");
+    assert!(out.contains(&hash), "names the run's hash: {out}");
+    assert!(out.contains("has changed since the run"), "{out}");
+    assert_eq!(out.matches("fnv1a64:").count(), 2, "both hashes: {out}");
+    assert!(!d.join("x.png").exists());
+    // Gone.
+    std::fs::remove_file(&edited).unwrap();
+    let out = soma(&d, &["view", "--result", "result-edited", "--png", "x.png"]);
+    assert!(out.starts_with("exit: 1"), "{out}");
+    assert!(
+        out.contains(&source) && out.contains("cannot be read"),
+        "{out}"
+    );
+    assert!(!out.contains("panicked"), "{out}");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn view_result_without_a_recorded_model_source_is_refused() {
+    // A summary of an older soma (no run.model_source) cannot tell an edited copy from the
+    // built-in: refused, unless the model is named.
+    let d = work("no-source");
+    let p = d.join("result/summary.json");
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
+    let run = v["run"].as_object_mut().unwrap();
+    run.remove("model_source");
+    run.remove("model_hash");
+    std::fs::write(&p, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+    insta::assert_snapshot!(soma(&d, &["view", "--result", "result", "--png", "x.png"]));
+    let named = soma(
+        &d,
+        &[
+            "view",
+            "huston-male-50",
+            "--result",
+            "result",
+            "--png",
+            "x.png",
+        ],
+    );
+    assert!(named.starts_with("exit: 0"), "{named}");
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -5,7 +5,9 @@
 use nalgebra::Vector3;
 use soma::anthropometry::load_builtin;
 use soma::model::Model;
-use soma::simulate::output::{OutputError, OutputFolder, RunInfo, RunStatus, FILES, PLOT_POINTS};
+use soma::simulate::output::{
+    OutputError, OutputFolder, RunInfo, RunStatus, FILES, LOCK_FILE, PLOT_POINTS,
+};
 use soma::simulate::{ContactSample, EnergySample, Recorder, Sample};
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -20,6 +22,8 @@ fn info() -> RunInfo {
     RunInfo {
         scenario: "drop".into(),
         model: "huston-male-50".into(),
+        model_source: "builtin:huston-male-50".into(),
+        model_hash: "fnv1a64:0123456789abcdef".into(),
         description: "synthetic samples: a body dropped from 1 m".into(),
         gravity: Vector3::new(0.0, 0.0, -9.81),
         integrator: "rk4 h=1e-3".into(),
@@ -325,6 +329,8 @@ fn every_file_is_written_and_parses() {
     assert_eq!(json["status"]["state"], "completed");
     assert_eq!(json["samples"], samples as u64);
     assert_eq!(json["run"]["scenario"], "drop");
+    assert_eq!(json["run"]["model_source"], "builtin:huston-male-50");
+    assert_eq!(json["run"]["model_hash"], "fnv1a64:0123456789abcdef");
     assert_eq!(json["run"]["gravity_mps2"][2], -9.81);
     assert_eq!(json["files"].as_array().map(Vec::len), Some(FILES.len()));
     assert_eq!(json["singular"][0]["joint"], "thoracic");
@@ -401,8 +407,10 @@ fn files_appear_only_on_finish() {
     let before = names_in(&dir);
     assert!(!before.is_empty());
     assert!(
-        before.iter().all(|f| f.ends_with(".partial")),
-        "before finish only .partial files: {before:?}"
+        before
+            .iter()
+            .all(|f| f.ends_with(".partial") || f == LOCK_FILE),
+        "before finish only .partial files and the lock: {before:?}"
     );
     for (name, _) in FILES {
         assert!(!dir.join(name).exists(), "{name} before finish");
@@ -422,10 +430,20 @@ fn a_process_that_dies_leaves_only_partial_files() {
     let m = model();
     let mut out = OutputFolder::create(&dir, &m, &info()).expect("created");
     record_n(&mut out, 3 * m.len() + 3, 20);
-    // Dropping without finish is what a killed process leaves (minus the unflushed buffer).
+    // Dropping without finish (an error path) removes the partial files and the lock.
     drop(out);
-    let left = names_in(&dir);
-    assert!(left.iter().all(|f| f.ends_with(".partial")), "{left:?}");
+    assert_eq!(names_in(&dir), Vec::<String>::new());
+
+    // A killed process leaves partial files and its lock file, no longer locked: the next
+    // run takes the folder and clears them.
+    fs::write(dir.join("trajectory.csv.partial"), "time_s,root.x_m\n0.0,1").expect("write");
+    fs::write(dir.join(LOCK_FILE), "4194305\n").expect("write");
+    let out = OutputFolder::create(&dir, &m, &info()).expect("a stale lock is taken");
+    // The partial file now is the new run's own.
+    let partial = fs::read_to_string(dir.join("trajectory.csv.partial")).expect("the new one");
+    assert!(!partial.contains("0.0,1"), "{partial}");
+    out.finish(RunStatus::Completed).expect("finished");
+    assert!(!dir.join(LOCK_FILE).exists());
 
     // A new run in the same folder clears them, and an earlier run's final files too.
     run(&dir, 5, RunStatus::Completed);

@@ -47,7 +47,18 @@ pub fn builtin(name: &str) -> Option<&'static Builtin> {
 
 /// Load a built-in model by name. `None` if there is no such built-in.
 pub fn load_builtin(name: &str) -> Option<Result<Model, ModelFileError>> {
-    builtin(name).map(|b| parse_model(b.text, Syntax::Toml, Some(&format!("builtin:{}", b.name))))
+    builtin(name).map(Builtin::load)
+}
+
+impl Builtin {
+    /// Parse this built-in's model file (named `builtin:NAME` in errors).
+    pub fn load(&self) -> Result<Model, ModelFileError> {
+        parse_model(
+            self.text,
+            Syntax::Toml,
+            Some(&format!("builtin:{}", self.name)),
+        )
+    }
 }
 
 #[cfg(test)]

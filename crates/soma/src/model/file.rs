@@ -406,6 +406,12 @@ impl LazyLines<'_> {
 
 /// Read and parse a model file; TOML unless the name ends in `.json`.
 pub fn load_model(path: &Path) -> Result<Model, ModelFileError> {
+    read_model(path).map(|(m, _)| m)
+}
+
+/// Read and parse a model file (as [`load_model`]); also returns the text read, the very
+/// bytes the model was built from (for [`content_hash`]).
+pub fn read_model(path: &Path) -> Result<(Model, String), ModelFileError> {
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| {
         ModelFileError::from(FileErrorDetail {
@@ -413,8 +419,54 @@ pub fn load_model(path: &Path) -> Result<Model, ModelFileError> {
             ..FileErrorDetail::new(FileErrorKind::Io(e.to_string()))
         })
     })?;
-    parse_model(&text, Syntax::from_path(path), Some(&name))
+    let model = parse_model(&text, Syntax::from_path(path), Some(&name))?;
+    Ok((model, text))
 }
+
+/// The content hash of a model file's bytes: 64-bit FNV-1a, written `fnv1a64:` and 16 hex
+/// digits. It tells whether a file is the one a run used (not a cryptographic hash).
+pub fn content_hash(bytes: &[u8]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("fnv1a64:{h:016x}")
+}
+
+/// Where a model came from: a built-in or a model file, and the content hash of the text it
+/// was built from. Written into a results folder's `summary.json` (`run.model_source`,
+/// `run.model_hash`) so that the run's model can be found again.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ModelSource {
+    /// `builtin:NAME`, or the model file's absolute path.
+    pub source: String,
+    /// [`content_hash`] of the built-in's or the file's text.
+    pub hash: String,
+}
+
+impl ModelSource {
+    /// The source of the built-in model `b`.
+    pub fn builtin(b: &crate::anthropometry::Builtin) -> ModelSource {
+        ModelSource {
+            source: format!("{BUILTIN_PREFIX}{}", b.name),
+            hash: content_hash(b.text.as_bytes()),
+        }
+    }
+
+    /// The source of a model read from `path` with the text `text`: the path made absolute
+    /// (from the current folder; not resolving links).
+    pub fn file(path: &Path, text: &str) -> ModelSource {
+        let abs = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+        ModelSource {
+            source: abs.display().to_string(),
+            hash: content_hash(text.as_bytes()),
+        }
+    }
+}
+
+/// The prefix of a built-in model's [`ModelSource::source`].
+pub const BUILTIN_PREFIX: &str = "builtin:";
 
 fn unit_error(e: UnitError, line: Option<usize>) -> FileErrorDetail {
     FileErrorDetail {
@@ -624,6 +676,21 @@ pub fn to_toml(model: &Model) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn content_hash_is_fnv1a_64() {
+        // The published FNV-1a 64 test vectors.
+        assert_eq!(content_hash(b""), "fnv1a64:cbf29ce484222325");
+        assert_eq!(content_hash(b"a"), "fnv1a64:af63dc4c8601ec8c");
+        assert_eq!(content_hash(b"foobar"), "fnv1a64:85944171f73967e8");
+        let b = crate::anthropometry::builtin("huston-male-50").expect("built in");
+        let s = ModelSource::builtin(b);
+        assert_eq!(s.source, "builtin:huston-male-50");
+        assert_eq!(s.hash, content_hash(b.text.as_bytes()));
+        let f = ModelSource::file(Path::new("models/x.toml"), "text");
+        assert!(Path::new(&f.source).is_absolute(), "{}", f.source);
+        assert!(f.source.ends_with("models/x.toml"), "{}", f.source);
+    }
 
     const GOOD: &str = r#"
 name = "two"

@@ -126,6 +126,12 @@ pub struct RunInfo {
     pub scenario: String,
     /// The model's name, e.g. `huston-male-50`.
     pub model: String,
+    /// Where the model came from: `builtin:NAME` or the model file's absolute path
+    /// ([`crate::model::file::ModelSource`]).
+    pub model_source: String,
+    /// The content hash of the model's text, `fnv1a64:` and 16 hex digits
+    /// ([`crate::model::file::content_hash`]).
+    pub model_hash: String,
     /// Free text: what the run shows.
     pub description: String,
     /// Gravity g in R, m/s^2.
@@ -1642,6 +1648,9 @@ pub fn summary_text(s: &Summary) -> String {
     let r = &s.run;
     let _ = writeln!(o, "soma simulation: {}", r.scenario);
     let _ = writeln!(o, "model:       {}", r.model);
+    if !r.model_source.is_empty() {
+        let _ = writeln!(o, "model from:  {} ({})", r.model_source, r.model_hash);
+    }
     if !r.description.is_empty() {
         let _ = writeln!(o, "description: {}", r.description);
     }

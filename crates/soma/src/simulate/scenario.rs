@@ -9,7 +9,8 @@ use super::system::{Driver, Setup, TimedLoad};
 use crate::anthropometry;
 use crate::dynamics::{AngleLimits, ExternalLoad, JointProperties, LoadFrame};
 use crate::model::file::line_of;
-use crate::model::{file::load_model, Model};
+use crate::model::file::{read_model, ModelSource};
+use crate::model::Model;
 use crate::pose::{parse_pose, resolve_body, Pose};
 use crate::units;
 use nalgebra::Vector3;
@@ -41,6 +42,9 @@ pub struct Scenario {
     pub description: String,
     /// The model.
     pub model: Model,
+    /// Where the model came from (a built-in or a file's absolute path) and the content hash
+    /// of its text.
+    pub model_source: ModelSource,
     /// Forces, drivers, contacts.
     pub setup: Setup,
     /// The initial posture and speeds.
@@ -352,8 +356,11 @@ pub fn parse_scenario(
         .model
         .clone()
         .unwrap_or_else(|| anthropometry::DEFAULT_MODEL.to_string());
-    let model = match anthropometry::load_builtin(&model_arg) {
-        Some(r) => r.map_err(|e| fail("model", e.to_string()))?,
+    let (model, model_source) = match anthropometry::builtin(&model_arg) {
+        Some(b) => (
+            b.load().map_err(|e| fail("model", e.to_string()))?,
+            ModelSource::builtin(b),
+        ),
         None => {
             let p: PathBuf = match dir {
                 Some(d) if Path::new(&model_arg).is_relative() => d.join(&model_arg),
@@ -368,7 +375,8 @@ pub fn parse_scenario(
                     ),
                 ));
             }
-            load_model(&p).map_err(|e| fail("model", e.to_string()))?
+            let (model, text) = read_model(&p).map_err(|e| fail("model", e.to_string()))?;
+            (model, ModelSource::file(&p, &text))
         }
     };
     let af = units::angle_factor(raw.units.as_deref().unwrap_or("deg"))
@@ -619,6 +627,7 @@ pub fn parse_scenario(
         name: raw.name,
         description: raw.description,
         model,
+        model_source,
         setup: Setup {
             gravity,
             joints,

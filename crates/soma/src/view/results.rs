@@ -1,10 +1,12 @@
 //! Reading back a results folder of `soma simulate` (see [`crate::simulate::output`]): the
-//! model's name from `summary.json`, the motion from `trajectory.csv` (root position in m,
+//! model's name, source and content hash from `summary.json` (and the model itself,
+//! [`ResultsFolder::run_model`]), the motion from `trajectory.csv` (root position in m,
 //! Bryant angles of each body relative to its lower body in deg), and the columns of every CSV
 //! file, for plots.
 
 use super::ViewError;
 use crate::kinematics::{coordinate_names, Configuration};
+use crate::model::file::{content_hash, parse_model, Syntax, BUILTIN_PREFIX};
 use crate::model::Model;
 use crate::motion::Motion;
 use std::path::{Path, PathBuf};
@@ -37,6 +39,12 @@ pub struct ResultsFolder {
     pub dir: PathBuf,
     /// The model named by `summary.json` (`run.model`), when the file is there.
     pub model: Option<String>,
+    /// Where the run's model came from (`run.model_source`: `builtin:NAME` or a model file's
+    /// absolute path), when `summary.json` records it.
+    pub model_source: Option<String>,
+    /// The content hash of the run's model text (`run.model_hash`, `fnv1a64:...`), when
+    /// `summary.json` records it.
+    pub model_hash: Option<String>,
     /// The scenario named by `summary.json` (`run.scenario`), when the file is there.
     pub scenario: Option<String>,
     /// The CSV files present, in the order trajectory, joint moments, contacts, energy,
@@ -127,7 +135,7 @@ pub fn read_results(dir: &Path) -> Result<ResultsFolder, ViewError> {
             tables.push(read_table(&p)?);
         }
     }
-    let (mut model, mut scenario) = (None, None);
+    let (mut model, mut scenario, mut model_source, mut model_hash) = (None, None, None, None);
     let summary = dir.join("summary.json");
     if summary.is_file() {
         let text = std::fs::read_to_string(&summary).map_err(|e| ViewError::Io {
@@ -146,6 +154,8 @@ pub fn read_results(dir: &Path) -> Result<ResultsFolder, ViewError> {
         };
         model = get("model");
         scenario = get("scenario");
+        model_source = get("model_source");
+        model_hash = get("model_hash");
         if model.is_none() {
             return Err(ViewError::Summary {
                 path: summary,
@@ -156,12 +166,65 @@ pub fn read_results(dir: &Path) -> Result<ResultsFolder, ViewError> {
     Ok(ResultsFolder {
         dir: dir.to_path_buf(),
         model,
+        model_source,
+        model_hash,
         scenario,
         tables,
     })
 }
 
 impl ResultsFolder {
+    /// The model the run used: the built-in or the model file that `summary.json` names
+    /// (`run.model_source`), if its content hash is still the run's (`run.model_hash`).
+    /// Refused, naming the source and both hashes, when the built-in or the file has changed
+    /// since the run, when the file cannot be read, and when `summary.json` does not record
+    /// the source (a folder without a summary, or of an older soma).
+    pub fn run_model(&self) -> Result<Model, ViewError> {
+        let summary = self.dir.join("summary.json");
+        let refuse = |message: String| ViewError::Summary {
+            path: summary.clone(),
+            message,
+        };
+        let name = self.model.as_deref().unwrap_or("?");
+        let (Some(source), Some(hash)) = (&self.model_source, &self.model_hash) else {
+            return Err(refuse(if summary.is_file() {
+                format!(
+                    "records no run.model_source and run.model_hash (written by an older soma), so which model '{name}' the run used is unknown; give the model to draw explicitly (soma view MODEL --result DIR)"
+                )
+            } else {
+                "missing, so the run's model is unknown; give the model to draw explicitly (soma view MODEL --result DIR)".into()
+            }));
+        };
+        let (text, syntax, label): (std::borrow::Cow<str>, Syntax, String) = match source
+            .strip_prefix(BUILTIN_PREFIX)
+        {
+            Some(b) => {
+                let builtin = crate::anthropometry::builtin(b).ok_or_else(|| {
+                        refuse(format!(
+                            "the run used the built-in model '{b}' (run.model_source), which this soma does not have; give the model to draw explicitly (soma view MODEL --result DIR)"
+                        ))
+                    })?;
+                (builtin.text.into(), Syntax::Toml, source.clone())
+            }
+            None => {
+                let path = Path::new(source);
+                let text = std::fs::read_to_string(path).map_err(|e| {
+                        refuse(format!(
+                            "the run's model file {source} (run.model_source) cannot be read: {e}; give the model to draw explicitly (soma view MODEL --result DIR)"
+                        ))
+                    })?;
+                (text.into(), Syntax::from_path(path), source.clone())
+            }
+        };
+        let now = content_hash(text.as_bytes());
+        if &now != hash {
+            return Err(refuse(format!(
+                "the run's model {source} (run.model_source) has changed since the run: its content hash is {now}, the run's was {hash} (run.model_hash); give the model to draw explicitly (soma view MODEL --result DIR)"
+            )));
+        }
+        parse_model(&text, syntax, Some(&label)).map_err(|e| refuse(e.to_string()))
+    }
+
     /// A table by file name, e.g. `energy.csv`.
     pub fn table(&self, file: &str) -> Option<&Table> {
         self.tables
