@@ -388,9 +388,19 @@ fn the_page_documents_the_command_and_results() {
         "F_n = k δ^n (1 + 3/2 c δ̇)",
         "pose-format.md",
         "scenario.schema.json",
+        "[--max-output-gb GB] [--max-steps N]",
+        "SIGTERM",
+        "`model_source`",
+        "`model_hash`",
+        soma::simulate::output::LOCK_FILE,
     ] {
         assert!(doc.contains(s), "{DOC} does not contain {s:?}");
     }
+    // The documented defaults are the library's.
+    assert_eq!(soma::simulate::work::DEFAULT_MAX_OUTPUT_BYTES, 4e9);
+    assert!(doc.contains("| `--max-output-gb GB` | `4` |"));
+    assert_eq!(soma::simulate::work::DEFAULT_MAX_STEPS, 1e9);
+    assert!(doc.contains("| `--max-steps N` | `1e9` |"));
     for (file, _) in soma::simulate::output::FILES {
         assert!(doc.contains(&format!("`{file}`")), "{DOC}: no {file}");
     }
