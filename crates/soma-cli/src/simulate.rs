@@ -53,7 +53,7 @@ pub fn simulate(
         ("--max-output-gb", limits.max_output_gb),
         ("--max-steps", limits.max_steps),
     ] {
-        if !(v > 0.0) {
+        if v.is_nan() || v <= 0.0 {
             return Err(CliError(format!(
                 "{flag} {v}: must be a positive number (inf for no limit)"
             )));

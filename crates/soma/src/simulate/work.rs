@@ -150,7 +150,7 @@ impl WorkEstimate {
     /// then the smallest step.
     pub fn check(&self, settings: &RunSettings, limits: &WorkLimits) -> Result<(), WorkError> {
         let duration = settings.duration;
-        if !(self.bytes <= limits.max_bytes) {
+        if self.bytes.is_nan() || self.bytes > limits.max_bytes {
             return Err(WorkError::Output {
                 duration,
                 output_rate: settings.output_rate,
@@ -160,7 +160,7 @@ impl WorkEstimate {
                 limit: limits.max_bytes,
             });
         }
-        if !(self.steps <= limits.max_steps) {
+        if self.steps.is_nan() || self.steps > limits.max_steps {
             let step = match settings.method {
                 Method::Rk4 { step } | Method::SemiImplicitEuler { step } => {
                     match settings.fixed_step() {
