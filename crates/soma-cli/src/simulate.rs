@@ -130,19 +130,24 @@ pub fn simulate(
     // step, which then finishes its files. Set before the folder is created, so that no signal
     // finds the default action (an exit that leaves `.partial` files).
     let stop = Arc::new(AtomicBool::new(false));
+    // Whether this process holds the folder (another run's files are not this one's to remove).
+    let holding = Arc::new(AtomicBool::new(false));
     {
-        let stop = stop.clone();
+        let (stop, holding) = (stop.clone(), holding.clone());
         let dir = out.to_path_buf();
         // A second signal while the first is being handled ends the process at once, without
         // the files of this run.
         let _ = ctrlc::set_handler(move || {
             if stop.swap(true, Ordering::SeqCst) {
-                soma::simulate::output::remove_unfinished(&dir);
+                if holding.load(Ordering::SeqCst) {
+                    soma::simulate::output::remove_unfinished(&dir);
+                }
                 std::process::exit(130);
             }
         });
     }
     let mut folder = OutputFolder::create(out, &sc.model, &info)?;
+    holding.store(true, Ordering::SeqCst);
     let bar = if !quiet && std::io::stderr().is_terminal() {
         let b = indicatif::ProgressBar::new(1000);
         b.set_style(
