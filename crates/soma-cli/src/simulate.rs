@@ -2,7 +2,10 @@
 
 use crate::CliError;
 use soma::simulate::output::{summary_text, OutputFolder, RunInfo, RunStatus};
-use soma::simulate::{load_scenario, run, Method, Outcome, BUILTIN_SCENARIOS, DEFAULT_SCENARIO};
+use soma::simulate::{
+    estimate_work, load_scenario, run, Method, Outcome, WorkLimits, BUILTIN_SCENARIOS,
+    DEFAULT_SCENARIO,
+};
 use std::io::IsTerminal;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -30,13 +33,32 @@ pub fn list() -> String {
     s
 }
 
-/// Run a scenario into `out`.
+/// The limits of `--max-output-gb` and `--max-steps`.
+pub struct Limits {
+    /// The largest results files, GB (1e9 bytes).
+    pub max_output_gb: f64,
+    /// The most integration steps.
+    pub max_steps: f64,
+}
+
+/// Run a scenario into `out`, unless its estimated cost exceeds `limits`.
 pub fn simulate(
     scenario: &str,
     out: &Path,
     duration: Option<f64>,
+    limits: Limits,
     quiet: bool,
 ) -> Result<Report, CliError> {
+    for (flag, v) in [
+        ("--max-output-gb", limits.max_output_gb),
+        ("--max-steps", limits.max_steps),
+    ] {
+        if v.is_nan() || v <= 0.0 {
+            return Err(CliError(format!(
+                "{flag} {v}: must be a positive number (inf for no limit)"
+            )));
+        }
+    }
     let mut sc = load_scenario(scenario)?;
     if let Some(d) = duration {
         if !(d.is_finite() && d > 0.0) {
@@ -45,6 +67,27 @@ pub fn simulate(
             )));
         }
         sc.settings.duration = d;
+    }
+    let estimate = estimate_work(&sc.model, &sc.setup, &sc.settings);
+    let work_limits = WorkLimits {
+        max_bytes: limits.max_output_gb * 1e9,
+        max_steps: limits.max_steps,
+    };
+    if let Err(e) = estimate.check(&sc.settings, &work_limits) {
+        let given = match duration {
+            Some(_) => " with --duration".to_string(),
+            None => String::new(),
+        };
+        let flag = match e {
+            soma::simulate::WorkError::Output { .. } => {
+                "; allow it with --max-output-gb GB, or lower output_rate or the duration"
+            }
+            soma::simulate::WorkError::Steps { .. } => {
+                "; allow it with --max-steps N, or lengthen the step or shorten the duration"
+            }
+            soma::simulate::WorkError::MinStep { .. } => "",
+        };
+        return Err(CliError(format!("scenario {scenario}{given}: {e}{flag}")));
     }
     // The step taken: the requested one, or less so that each output time ends a step.
     let fixed = |step: f64| match sc.settings.fixed_step() {
@@ -75,23 +118,36 @@ pub fn simulate(
     let info = RunInfo {
         scenario: sc.name.clone(),
         model: sc.model.name().to_string(),
+        model_source: sc.model_source.source.clone(),
+        model_hash: sc.model_source.hash.clone(),
         description: sc.description.clone(),
         gravity: sc.setup.gravity,
         integrator,
         output_rate: sc.settings.output_rate,
         duration: sc.settings.duration,
     };
-    let mut folder = OutputFolder::create(out, &sc.model, &info)?;
+    // Ctrl-C, SIGTERM and SIGHUP (the `termination` feature of ctrlc) stop the run at the next
+    // step, which then finishes its files. Set before the folder is created, so that no signal
+    // finds the default action (an exit that leaves `.partial` files).
     let stop = Arc::new(AtomicBool::new(false));
+    // Whether this process holds the folder (another run's files are not this one's to remove).
+    let holding = Arc::new(AtomicBool::new(false));
     {
-        let stop = stop.clone();
-        // A second Ctrl-C while the first is being handled ends the process the usual way.
+        let (stop, holding) = (stop.clone(), holding.clone());
+        let dir = out.to_path_buf();
+        // A second signal while the first is being handled ends the process at once, without
+        // the files of this run.
         let _ = ctrlc::set_handler(move || {
             if stop.swap(true, Ordering::SeqCst) {
+                if holding.load(Ordering::SeqCst) {
+                    soma::simulate::output::remove_unfinished(&dir);
+                }
                 std::process::exit(130);
             }
         });
     }
+    let mut folder = OutputFolder::create(out, &sc.model, &info)?;
+    holding.store(true, Ordering::SeqCst);
     let bar = if !quiet && std::io::stderr().is_terminal() {
         let b = indicatif::ProgressBar::new(1000);
         b.set_style(
@@ -142,10 +198,13 @@ pub fn simulate(
             format!("failed: {error}"),
         ),
         Err(e) => {
-            // The recorder failed (e.g. a full disk): keep what can be kept.
+            // The recorder failed (e.g. a full disk): its rows are incomplete, and the folder
+            // removes its `.partial` files as it is dropped.
             let at = folder.samples();
-            let _ = folder.finish(RunStatus::Failed { at: 0.0, message: e.to_string() });
-            return Err(CliError(format!("{e} (after {at} samples)")));
+            drop(folder);
+            return Err(CliError(format!(
+                "{e} (after {at} samples; the unfinished .partial files were removed)"
+            )));
         }
     };
     let summary = folder.finish(status)?;

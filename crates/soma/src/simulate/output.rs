@@ -8,8 +8,16 @@
 //! Every file is written completely or not at all. While a run goes on, rows go to
 //! `<name>.partial` files in the folder; [`OutputFolder::finish`] flushes, syncs and renames each
 //! to its final name, and writes the plots and summaries through a temporary file and a rename
-//! too (`summary.json` last, so its presence means the folder is complete). A process that dies
-//! before `finish` leaves only `.partial` files, never a truncated final file.
+//! too (`summary.json` last, so its presence means the folder is complete). A run that fails
+//! (a write error such as a full disk, or an [`OutputFolder`] dropped without `finish`) removes
+//! its `.partial` files; a process killed outright leaves only `.partial` files, never a
+//! truncated final file, and the next run into the folder removes them.
+//!
+//! One run writes into a folder at a time: [`OutputFolder::create`] takes an exclusive lock on
+//! the folder's [`LOCK_FILE`] (an advisory `flock`, released by the system however the process
+//! ends) holding the run's process id, and a second run into the locked folder is refused with
+//! [`OutputError::Locked`], naming the folder and the other run's process id. The lock file is
+//! removed when the run ends.
 //!
 //! The output is reproducible: numbers are formatted with a fixed format (`{:.9e}`, times
 //! `{:.9}`), nothing holds a timestamp or a host name, and the same samples give byte-identical
@@ -29,10 +37,30 @@ use nalgebra::Vector3;
 use plotters::prelude::*;
 use serde::Serialize;
 use std::fmt::Write as _;
-use std::fs::{self, File};
+use std::fs::{self, File, OpenOptions};
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
+
+/// The lock file of a folder being written ([`OutputFolder::create`]); it holds the writing
+/// process's id and is removed when the run ends.
+pub const LOCK_FILE: &str = ".soma-simulate.lock";
+
+/// The bytes of one number in the streamed files, with its separator, for estimates
+/// ([`crate::simulate::work`]): `-1.234567890e-1,` (a sign, ten digits, the point, the
+/// exponent's letter, sign and digit, the separator) is 16; times are shorter, exponents of two
+/// digits longer.
+pub const BYTES_PER_NUMBER: f64 = 16.0;
+
+/// The numbers in one row of all the streamed files together, the times included, for a model
+/// of `bodies` bodies (3N+3 = n coordinates) and `contacts` contact spheres:
+/// `trajectory.csv` 1 + 2n, `trajectory.mot` 1 + n, `joint_moments.csv` 1 + 2n,
+/// `contacts.csv` 1 + 7 per contact + 3, `energy.csv` 6, `momentum.csv` 11. It follows the
+/// headers [`OutputFolder::create`] writes (a test compares it with a run's files).
+pub fn numbers_per_row(bodies: usize, contacts: usize) -> usize {
+    let n = 3 * bodies + 3;
+    (1 + 2 * n) + (1 + n) + (1 + 2 * n) + (1 + 7 * contacts + 3) + 6 + 11
+}
 
 /// At most this many points are kept (and drawn) per plotted series.
 pub const PLOT_POINTS: usize = 2000;
@@ -98,6 +126,12 @@ pub struct RunInfo {
     pub scenario: String,
     /// The model's name, e.g. `huston-male-50`.
     pub model: String,
+    /// Where the model came from: `builtin:NAME` or the model file's absolute path
+    /// ([`crate::model::file::ModelSource`]).
+    pub model_source: String,
+    /// The content hash of the model's text, `fnv1a64:` and 16 hex digits
+    /// ([`crate::model::file::content_hash`]).
+    pub model_hash: String,
     /// Free text: what the run shows.
     pub description: String,
     /// Gravity g in R, m/s^2.
@@ -119,7 +153,7 @@ pub struct RunInfo {
 pub enum RunStatus {
     /// It ran for the whole duration.
     Completed,
-    /// It was stopped by the user (Ctrl-C) at time `at`, s.
+    /// It was stopped by the user (Ctrl-C) or a termination signal at time `at`, s.
     Interrupted {
         /// Simulated time when it stopped, s.
         #[serde(rename = "at_s")]
@@ -172,14 +206,33 @@ pub enum OutputError {
         /// The encoder's message.
         message: String,
     },
-    /// An earlier write failed, so the streamed files may miss rows: they are left as
-    /// `.partial` files and not renamed.
-    #[error("{}: an earlier write failed ({message}); the partial files are kept as they are", .path.display())]
+    /// An earlier write failed, so the streamed files may miss rows: they are not renamed,
+    /// and their `.partial` files are removed.
+    #[error("{}: an earlier write failed ({message}); the partial files are removed", .path.display())]
     Incomplete {
         /// The file whose write failed.
         path: PathBuf,
         /// The earlier error.
         message: String,
+    },
+    /// Another run holds the folder's lock ([`LOCK_FILE`]): one run writes into a folder at a
+    /// time.
+    #[error("{}: another soma run ({}) is writing into this results folder (lock file {}); one run writes into a folder at a time: wait for it to end or choose another folder", .path.display(), .pid.map_or_else(|| "process id unknown".to_string(), |p| format!("process {p}")), .lock.display())]
+    Locked {
+        /// The folder.
+        path: PathBuf,
+        /// The lock file.
+        lock: PathBuf,
+        /// The other run's process id, when its lock file names it.
+        pid: Option<u32>,
+    },
+    /// A folder name that cannot be a results folder, e.g. an empty one.
+    #[error("results folder \"{}\": {problem}", .path.display())]
+    Folder {
+        /// The folder as given.
+        path: PathBuf,
+        /// What is wrong.
+        problem: String,
     },
 }
 
@@ -388,6 +441,105 @@ fn write_atomic(dir: &Path, name: &str, bytes: &[u8]) -> Result<(), OutputError>
     fs::rename(&partial, &path).map_err(|e| io_err(&path, "rename into", e))
 }
 
+/// The exclusive lock of a folder being written: an advisory lock on [`LOCK_FILE`], which
+/// holds the process id. Dropping it removes the file (while still locked), then unlocks.
+struct FolderLock {
+    path: PathBuf,
+    _file: File,
+}
+
+impl FolderLock {
+    /// Lock `dir`, or name the run that holds it.
+    fn acquire(dir: &Path) -> Result<FolderLock, OutputError> {
+        let path = dir.join(LOCK_FILE);
+        loop {
+            let mut file = OpenOptions::new()
+                .read(true)
+                .write(true)
+                .create(true)
+                .truncate(false)
+                .open(&path)
+                .map_err(|e| io_err(&path, "create the lock file", e))?;
+            match file.try_lock() {
+                Ok(()) => {}
+                Err(fs::TryLockError::WouldBlock) => {
+                    let mut text = String::new();
+                    let _ = io::Read::read_to_string(&mut file, &mut text);
+                    return Err(OutputError::Locked {
+                        path: dir.to_path_buf(),
+                        lock: path,
+                        pid: text.trim().parse().ok(),
+                    });
+                }
+                // A file system without locks: write unlocked rather than not at all.
+                Err(fs::TryLockError::Error(e)) if e.kind() == io::ErrorKind::Unsupported => {}
+                Err(fs::TryLockError::Error(e)) => return Err(io_err(&path, "lock", e)),
+            }
+            // The run that held the lock may have removed the file between our open and our
+            // lock: then the lock is on a file no longer in the folder, and we start again.
+            if !same_file(&file, &path) {
+                continue;
+            }
+            file.set_len(0)
+                .and_then(|()| file.write_all(format!("{}\n", std::process::id()).as_bytes()))
+                .map_err(|e| io_err(&path, "write", e))?;
+            return Ok(FolderLock { path, _file: file });
+        }
+    }
+}
+
+impl Drop for FolderLock {
+    fn drop(&mut self) {
+        let _ = fs::remove_file(&self.path);
+    }
+}
+
+/// Whether the open `file` is the file now at `path`.
+#[cfg(unix)]
+fn same_file(file: &File, path: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    match (file.metadata(), fs::metadata(path)) {
+        (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
+        _ => false,
+    }
+}
+
+#[cfg(not(unix))]
+fn same_file(_: &File, path: &Path) -> bool {
+    path.exists()
+}
+
+/// Remove the `.partial` files of the names a results folder writes, and its [`LOCK_FILE`]:
+/// what a run leaves when it ends without [`OutputFolder::finish`]. Best effort (errors are
+/// ignored). For a process about to exit without unwinding (e.g. on a second Ctrl-C); an
+/// [`OutputFolder`] dropped without `finish` does the same by itself.
+pub fn remove_unfinished(dir: &Path) {
+    remove_partials(dir);
+    let _ = fs::remove_file(dir.join(LOCK_FILE));
+}
+
+fn remove_partials(dir: &Path) {
+    for name in FILES.iter().map(|f| f.0).chain([MOT_BODY]) {
+        let _ = fs::remove_file(dir.join(format!("{name}.partial")));
+    }
+}
+
+/// Removes the folder's `.partial` files when dropped unless `done`, then releases the lock.
+/// The last field of [`OutputFolder`], so the streams are closed first.
+struct Cleanup {
+    dir: PathBuf,
+    done: bool,
+    _lock: FolderLock,
+}
+
+impl Drop for Cleanup {
+    fn drop(&mut self) {
+        if !self.done {
+            remove_partials(&self.dir);
+        }
+    }
+}
+
 /// A value in the files' number format (`{:.9e}`), after the separator `sep`.
 fn push_num(line: &mut Vec<u8>, sep: u8, v: f64) {
     let v = v + 0.0; // -0 is written as 0
@@ -562,6 +714,8 @@ pub struct OutputFolder {
     stats: Stats,
     plots: Plots,
     broken: Option<(PathBuf, String)>,
+    /// Removes the `.partial` files unless finished, and holds the folder's lock.
+    cleanup: Cleanup,
 }
 
 impl std::fmt::Debug for OutputFolder {
@@ -578,11 +732,24 @@ const CONTACTS_TOTAL_HEADER: &str = ",total.fx_N,total.fy_N,total.fz_N\n";
 const MOT_BODY: &str = "trajectory.mot.body";
 
 impl OutputFolder {
-    /// Create (or reuse) the folder `dir` and start the streamed files. Files of an earlier
-    /// run with the names this folder writes (and their `.partial` files) are removed first,
-    /// so that a folder never mixes two runs; other files are left alone.
+    /// Create (or reuse) the folder `dir`, lock it ([`LOCK_FILE`]; [`OutputError::Locked`] when
+    /// another run holds it) and start the streamed files. Files of an earlier run with the
+    /// names this folder writes (and their `.partial` files) are removed first, so that a
+    /// folder never mixes two runs; other files are left alone. An empty `dir` (which would
+    /// mean the current folder) is refused.
     pub fn create(dir: &Path, model: &Model, info: &RunInfo) -> Result<OutputFolder, OutputError> {
+        if dir.as_os_str().is_empty() {
+            return Err(OutputError::Folder {
+                path: dir.to_path_buf(),
+                problem: "an empty name would mean the current folder, whose files of these names would be replaced; name a folder".into(),
+            });
+        }
         fs::create_dir_all(dir).map_err(|e| io_err(dir, "create the folder", e))?;
+        let cleanup = Cleanup {
+            dir: dir.to_path_buf(),
+            done: false,
+            _lock: FolderLock::acquire(dir)?,
+        };
         for name in FILES.iter().map(|f| f.0).chain([MOT_BODY]) {
             for p in [dir.join(name), dir.join(format!("{name}.partial"))] {
                 match fs::remove_file(&p) {
@@ -698,6 +865,7 @@ impl OutputFolder {
             stats,
             plots,
             broken: None,
+            cleanup,
         })
     }
 
@@ -980,6 +1148,7 @@ impl OutputFolder {
             momentum,
             stats,
             plots,
+            mut cleanup,
             ..
         } = self;
         let mut contacts = contacts;
@@ -1059,6 +1228,8 @@ impl OutputFolder {
         if let Ok(d) = File::open(&dir) {
             let _ = d.sync_all();
         }
+        cleanup.done = true;
+        drop(cleanup);
         Ok(summary)
     }
 }
@@ -1477,6 +1648,9 @@ pub fn summary_text(s: &Summary) -> String {
     let r = &s.run;
     let _ = writeln!(o, "soma simulation: {}", r.scenario);
     let _ = writeln!(o, "model:       {}", r.model);
+    if !r.model_source.is_empty() {
+        let _ = writeln!(o, "model from:  {} ({})", r.model_source, r.model_hash);
+    }
     if !r.description.is_empty() {
         let _ = writeln!(o, "description: {}", r.description);
     }
@@ -1585,6 +1759,130 @@ pub fn summary_text(s: &Summary) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn temp_folder(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("soma-output-{name}-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&d);
+        d
+    }
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = fs::read_dir(dir)
+            .map(|r| {
+                r.filter_map(|e| e.ok())
+                    .map(|e| e.file_name().to_string_lossy().into_owned())
+                    .collect()
+            })
+            .unwrap_or_default();
+        v.sort();
+        v
+    }
+
+    /// Record `count` samples of the body at rest in the reference posture.
+    fn record_rest(out: &mut OutputFolder, model: &Model, count: usize) -> Result<(), OutputError> {
+        let n = 3 * model.len() + 3;
+        let zeros = vec![0.0; n];
+        for i in 0..count {
+            out.record(&Sample {
+                t: i as f64 * 0.01,
+                q: &zeros,
+                y: &zeros,
+                ydot: &[],
+                joint_moments: &zeros,
+                driver_moments: &[],
+                contacts: &[],
+                energy: Default::default(),
+                mass_center: Vector3::zeros(),
+                linear_momentum: Vector3::zeros(),
+                angular_momentum: Vector3::zeros(),
+                singular: &[],
+            })?;
+        }
+        Ok(())
+    }
+
+    fn male() -> Model {
+        crate::anthropometry::load_builtin("huston-male-50")
+            .expect("built in")
+            .expect("parses")
+    }
+
+    #[test]
+    fn disk_full_removes_the_partial_files() {
+        // An injected write error (the trajectory's writer is a read-only handle of its own
+        // partial file, so every flush fails as a full disk's would): the run's error names
+        // the file, `finish` refuses, and neither a `.partial` file nor the lock is left.
+        let dir = temp_folder("write-error");
+        let m = male();
+        let mut out = OutputFolder::create(&dir, &m, &RunInfo::default()).expect("created");
+        let read_only = File::open(&out.trajectory.partial).expect("open");
+        out.trajectory.w = BufWriter::with_capacity(16, read_only);
+        let err = record_rest(&mut out, &m, 3).expect_err("the write fails");
+        assert!(err.to_string().contains("trajectory.csv.partial"), "{err}");
+        let again = record_rest(&mut out, &m, 1).expect_err("broken");
+        assert!(matches!(again, OutputError::Incomplete { .. }), "{again}");
+        let end = out.finish(RunStatus::Completed).expect_err("incomplete");
+        assert!(
+            end.to_string().contains("the partial files are removed"),
+            "{end}"
+        );
+        assert_eq!(names(&dir), Vec::<String>::new(), "nothing is left");
+        let _ = fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn an_output_folder_dropped_without_finish_removes_its_partial_files() {
+        let dir = temp_folder("dropped");
+        let m = male();
+        let mut out = OutputFolder::create(&dir, &m, &RunInfo::default()).expect("created");
+        record_rest(&mut out, &m, 5).expect("recorded");
+        let during = names(&dir);
+        assert!(during.contains(&LOCK_FILE.to_string()), "{during:?}");
+        assert!(during.iter().any(|n| n.ends_with(".partial")), "{during:?}");
+        drop(out);
+        assert_eq!(names(&dir), Vec::<String>::new());
+        let _ = fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_second_run_into_a_locked_folder_is_refused() {
+        let dir = temp_folder("locked");
+        let m = male();
+        let mut first = OutputFolder::create(&dir, &m, &RunInfo::default()).expect("created");
+        record_rest(&mut first, &m, 4).expect("recorded");
+        let err = OutputFolder::create(&dir, &m, &RunInfo::default()).expect_err("locked");
+        match &err {
+            OutputError::Locked { path, pid, .. } => {
+                assert_eq!(path, &dir);
+                assert_eq!(*pid, Some(std::process::id()));
+            }
+            other => panic!("{other}"),
+        }
+        let text = err.to_string();
+        assert!(text.contains(&dir.display().to_string()), "{text}");
+        assert!(
+            text.contains(&format!("process {}", std::process::id())),
+            "{text}"
+        );
+        // The refused run touched nothing of the first one.
+        let s = first.finish(RunStatus::Completed).expect("finished");
+        assert_eq!(s.samples, 4);
+        let rows = fs::read_to_string(dir.join("trajectory.csv")).expect("csv");
+        assert_eq!(rows.lines().count(), 5);
+        assert!(!dir.join(LOCK_FILE).exists(), "the lock file is removed");
+        // Unlocked: the next run may write.
+        let next = OutputFolder::create(&dir, &m, &RunInfo::default()).expect("unlocked");
+        next.finish(RunStatus::Completed).expect("finished");
+        let _ = fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn an_empty_output_folder_name_is_refused() {
+        let err =
+            OutputFolder::create(Path::new(""), &male(), &RunInfo::default()).expect_err("refused");
+        assert!(matches!(err, OutputError::Folder { .. }), "{err}");
+        assert!(err.to_string().contains("current folder"), "{err}");
+    }
 
     #[test]
     fn envelope_is_bounded_and_keeps_peaks() {
