@@ -16,7 +16,9 @@
 //!
 //! Every fault names the 1-based line: unknown keywords, unbalanced braces, unknown channel
 //! names, a `MOTION` section missing or cut short, a row with the wrong number of values, a
-//! value that is not a finite number, a frame time that is not positive.
+//! value that is not a finite number, a frame time that is not positive. The reader never
+//! allocates from the `Frames:` count (rows grow as they are read), parses the joint tree
+//! without recursion, and refuses joints nested deeper than [`MAX_BVH_DEPTH`].
 
 use super::mapping::SignedAxis;
 use super::ImportError;
@@ -211,15 +213,23 @@ impl<'a> Tokens<'a> {
     }
 }
 
-fn parse_joint(
+/// The deepest joint nesting a BVH file may have (ROOT is depth 1). Real skeletons are a few
+/// tens of joints deep (CMU: 9 from the hips to a finger tip); the limit keeps a hostile file
+/// from building an absurd tree, as the TOML reader limits its nesting.
+pub const MAX_BVH_DEPTH: usize = 256;
+
+/// The header of one joint, from its name to its CHANNELS, pushed onto `joints`; returns its
+/// index.
+fn parse_joint_header(
     t: &mut Tokens,
     parent: Option<usize>,
     keyword_line: usize,
     joints: &mut Vec<BvhJoint>,
+    names: &mut std::collections::HashSet<String>,
     n_channels: &mut usize,
-) -> Result<(), ImportError> {
+) -> Result<usize, ImportError> {
     let (name, _) = t.next("a joint name")?;
-    if joints.iter().any(|j| j.name == name) {
+    if !names.insert(name.to_string()) {
         return Err(ImportError::at(
             t.file,
             keyword_line,
@@ -277,14 +287,42 @@ fn parse_joint(
         line: keyword_line,
     });
     *n_channels += n;
-    loop {
-        let (w, l) = t.next(&format!("`}}` closing joint {name}"))?;
+    Ok(index)
+}
+
+/// The joint tree from the ROOT keyword (at `root_line`) to the root's closing brace, without
+/// recursion: an explicit stack of open joints, at most [`MAX_BVH_DEPTH`] deep.
+fn parse_tree(
+    t: &mut Tokens,
+    root_line: usize,
+    joints: &mut Vec<BvhJoint>,
+    n_channels: &mut usize,
+) -> Result<(), ImportError> {
+    let mut names = std::collections::HashSet::new();
+    let root = parse_joint_header(t, None, root_line, joints, &mut names, n_channels)?;
+    let mut open = vec![root];
+    while let Some(&index) = open.last() {
+        let (w, l) = t.next(&format!("`}}` closing joint {}", joints[index].name))?;
         match w {
-            "}" => return Ok(()),
+            "}" => {
+                open.pop();
+            }
             _ if w.eq_ignore_ascii_case("JOINT") => {
-                parse_joint(t, Some(index), l, joints, n_channels)?
+                if open.len() == MAX_BVH_DEPTH {
+                    return Err(ImportError::at(
+                        t.file,
+                        l,
+                        format!(
+                            "joints nested more than {MAX_BVH_DEPTH} deep (in joint {}): not a skeleton",
+                            joints[index].name
+                        ),
+                    ));
+                }
+                let child = parse_joint_header(t, Some(index), l, joints, &mut names, n_channels)?;
+                open.push(child);
             }
             _ if w.eq_ignore_ascii_case("End") => {
+                let name = &joints[index].name;
                 t.expect("Site")?;
                 t.expect("{")?;
                 t.expect("OFFSET")?;
@@ -296,11 +334,15 @@ fn parse_joint(
                 return Err(ImportError::at(
                     t.file,
                     l,
-                    format!("in joint {name}: expected JOINT, End Site or `}}`, found `{w}`"),
+                    format!(
+                        "in joint {}: expected JOINT, End Site or `}}`, found `{w}`",
+                        joints[index].name
+                    ),
                 ))
             }
         }
     }
+    Ok(())
 }
 
 /// Parse the text of a BVH file named `file` (for messages).
@@ -322,7 +364,7 @@ pub fn parse_bvh(text: &str, file: &str) -> Result<Bvh, ImportError> {
     let rl = t.expect("ROOT")?;
     let mut joints = Vec::new();
     let mut n_channels = 0;
-    parse_joint(&mut t, None, rl, &mut joints, &mut n_channels)?;
+    parse_tree(&mut t, rl, &mut joints, &mut n_channels)?;
     if let Some((w, l)) = t.peek() {
         return Err(ImportError::at(
             file,
@@ -370,8 +412,10 @@ pub fn parse_bvh(text: &str, file: &str) -> Result<Bvh, ImportError> {
             ))
         }
     };
-    let mut frames = Vec::with_capacity(n_frames);
-    let mut frame_lines = Vec::with_capacity(n_frames);
+    // Never allocate from the header's count: the rows grow as they are read (a file saying
+    // `Frames: 4000000000` holds what it holds).
+    let mut frames = Vec::new();
+    let mut frame_lines = Vec::new();
     for (i, l) in lines.iter().enumerate().skip(k) {
         if l.trim().is_empty() {
             continue;
@@ -439,6 +483,17 @@ pub fn parse_bvh(text: &str, file: &str) -> Result<Bvh, ImportError> {
     }
     if frames.is_empty() {
         return Err(ImportError::at(file, nfl, "no frames"));
+    }
+    let last_time = frame_time * (frames.len() - 1) as f64;
+    if !last_time.is_finite() {
+        return Err(ImportError::at(
+            file,
+            ftl,
+            format!(
+                "Frame Time: {ft} s over {} frames ends past the largest number of seconds",
+                frames.len()
+            ),
+        ));
     }
     Ok(Bvh {
         file: file.to_string(),

@@ -729,6 +729,107 @@ fn bvh_faults_name_the_line() {
     }
 }
 
+/// A one-joint BVH with `frames_line` as its `Frames:` line and two frames of data.
+fn small_bvh(frames_line: &str, frame_time: &str) -> String {
+    format!("HIERARCHY\nROOT Hips\n{{\n  OFFSET 0 0 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n  End Site\n  {{\n    OFFSET 0 5 0\n  }}\n}}\nMOTION\n{frames_line}\nFrame Time: {frame_time}\n1 2 3\n4 5 6\n")
+}
+
+/// A chain of `depth` joints, each the child of the one before, one channel each.
+fn deep_bvh(depth: usize) -> String {
+    let mut s = String::from("HIERARCHY\nROOT J0\n{\nOFFSET 0 0 0\nCHANNELS 1 Zrotation\n");
+    for i in 1..depth {
+        s.push_str(&format!(
+            "JOINT J{i}\n{{\nOFFSET 0 1 0\nCHANNELS 1 Zrotation\n"
+        ));
+    }
+    s.push_str(&"}\n".repeat(depth));
+    s.push_str(&format!(
+        "MOTION\nFrames: 1\nFrame Time: 0.01\n{}\n",
+        "0 ".repeat(depth)
+    ));
+    s
+}
+
+#[test]
+fn bvh_frames_count_overflow_is_an_error() {
+    let e = parse_bvh(&small_bvh("Frames: 18446744073709551615", "0.01"), "f.bvh").unwrap_err();
+    assert_eq!(e.line, Some(15), "{e}");
+    assert!(
+        e.message
+            .contains("2 frames, but `Frames: 18446744073709551615`"),
+        "{e}"
+    );
+    // One past usize::MAX is not a count.
+    let e = parse_bvh(&small_bvh("Frames: 18446744073709551616", "0.01"), "f.bvh").unwrap_err();
+    assert_eq!(e.line, Some(12), "{e}");
+    assert!(e.message.contains("is not a count"), "{e}");
+}
+
+#[test]
+fn bvh_frames_count_four_billion_is_an_error() {
+    let start = std::time::Instant::now();
+    let e = parse_bvh(&small_bvh("Frames: 4000000000", "0.01"), "f.bvh").unwrap_err();
+    assert!(e.message.contains("says more (truncated file?)"), "{e}");
+    assert!(start.elapsed().as_secs_f64() < 1.0, "{:?}", start.elapsed());
+    // The count is still honoured when it is right.
+    assert_eq!(
+        parse_bvh(&small_bvh("Frames: 2", "0.01"), "f.bvh")
+            .unwrap()
+            .frames
+            .len(),
+        2
+    );
+}
+
+#[test]
+fn bvh_30000_joints_deep_is_an_error() {
+    let e = parse_bvh(&deep_bvh(30_000), "deep.bvh").unwrap_err();
+    // Line of the JOINT keyword that would be joint MAX_BVH_DEPTH + 1: 5 header lines, then
+    // 4 lines per joint.
+    assert_eq!(e.line, Some(6 + 4 * (bvh::MAX_BVH_DEPTH - 1)), "{e}");
+    assert!(e.message.contains("nested more than 256 deep"), "{e}");
+    // At the limit it reads, and so does the root-to-leaf walk over it.
+    let b = parse_bvh(&deep_bvh(bvh::MAX_BVH_DEPTH), "deep.bvh").unwrap();
+    assert_eq!(b.joints.len(), bvh::MAX_BVH_DEPTH);
+    let g = b.globals(0);
+    assert!((g[bvh::MAX_BVH_DEPTH - 1].1.y - 255.0).abs() < 1e-12);
+}
+
+#[test]
+fn bvh_30000_sibling_joints_read_in_linear_time() {
+    // The duplicate-name check was a scan of all joints per joint (quadratic).
+    let n = 30_000;
+    let mut s = String::from("HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 1 Zrotation\n");
+    for i in 0..n {
+        s.push_str(&format!("JOINT J{i}\n{{\nOFFSET 0 1 0\nCHANNELS 0\n}}\n"));
+    }
+    s.push_str("}\nMOTION\nFrames: 1\nFrame Time: 0.01\n30\n");
+    let start = std::time::Instant::now();
+    let b = parse_bvh(&s, "wide.bvh").unwrap();
+    let took = start.elapsed().as_secs_f64();
+    assert_eq!(b.joints.len(), n + 1);
+    assert_eq!(b.joints[n].parent, Some(0));
+    let dup = s.replace("JOINT J29999", "JOINT J7");
+    let e = parse_bvh(&dup, "wide.bvh").unwrap_err();
+    assert!(e.message.contains("joint `J7` is defined twice"), "{e}");
+    assert!(took < 2.0, "{took} s for {n} joints");
+}
+
+#[test]
+fn bvh_frame_time_overflow_is_an_error() {
+    // Two frames end at 1e308 s: still a number.
+    assert!(parse_bvh(&small_bvh("Frames: 2", "1e308"), "f.bvh").is_ok());
+    let mut frames = small_bvh("Frames: 3", "1e308");
+    frames.push_str("7 8 9\n");
+    let e = parse_bvh(&frames, "f.bvh").unwrap_err();
+    assert_eq!(e.line, Some(13), "{e}");
+    assert!(
+        e.message
+            .contains("Frame Time: 1e308 s over 3 frames ends past"),
+        "{e}"
+    );
+}
+
 #[test]
 fn load_motion_picks_the_format_and_reports_files() {
     let m = model();
