@@ -38,9 +38,274 @@ fn unit_scale(units: &str) -> Option<f64> {
     }
 }
 
+/// The byte order of a C3D file, from its processor type (parameter section byte 4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Processor {
+    /// 84: Intel, little-endian IEEE floats.
+    Intel,
+    /// 85: DEC, little-endian integers, DEC (VAX F) floats.
+    Dec,
+    /// 86: SGI/MIPS, big-endian IEEE floats.
+    Mips,
+}
+
+impl Processor {
+    fn u16(self, b: &[u8]) -> u16 {
+        match self {
+            Processor::Mips => u16::from_be_bytes([b[0], b[1]]),
+            _ => u16::from_le_bytes([b[0], b[1]]),
+        }
+    }
+
+    fn i16(self, b: &[u8]) -> i16 {
+        self.u16(b) as i16
+    }
+
+    /// A REAL as the `c3dio` crate reads it (DEC: the words swapped and the exponent one
+    /// less, VAX F to IEEE).
+    fn f32(self, b: &[u8]) -> f32 {
+        match self {
+            Processor::Intel => f32::from_le_bytes([b[0], b[1], b[2], b[3]]),
+            Processor::Mips => f32::from_be_bytes([b[0], b[1], b[2], b[3]]),
+            Processor::Dec => f32::from_le_bytes([b[2], b[3], b[0], b[1].saturating_sub(1)]),
+        }
+    }
+}
+
+/// One parameter of the parameter section: its group's name, its name, its type (-1 char,
+/// 1 byte, 2 integer, 4 real), its element count and its data bytes.
+struct RawParameter<'a> {
+    group_id: i8,
+    name: String,
+    kind: i8,
+    count: usize,
+    data: &'a [u8],
+}
+
+/// The groups (id → name) and parameters of a parameter section, walked as the `c3dio` crate
+/// walks it (records from byte 4, each pointing at the next), stopping quietly at anything
+/// malformed (the parser then reports it). Linear in the section's size: a record that points
+/// back to itself or before it is an `Err` with its offset (the parser would walk it forever,
+/// its tables growing without bound).
+#[allow(clippy::type_complexity)]
+fn walk_parameters(
+    section: &[u8],
+    proc: Processor,
+) -> Result<(Vec<(i8, String)>, Vec<RawParameter<'_>>), usize> {
+    let (mut groups, mut params) = (Vec::new(), Vec::new());
+    // Offsets as the parser computes them (it is built without overflow checks in release:
+    // a name length of -128 reads no name and steps back 128 bytes), each read through
+    // `get`, so that a position off the section ends the walk.
+    let mut i = 4usize;
+    while let (Some(&nc), Some(&id)) = (section.get(i), section.get(i.wrapping_add(1))) {
+        let (nc, id) = (nc as i8, id as i8);
+        if id == 0 {
+            break;
+        }
+        let n = if nc == i8::MIN {
+            0
+        } else {
+            usize::from(nc.unsigned_abs())
+        };
+        let name_at = i.wrapping_add(2);
+        let Some(name) = section.get(name_at..name_at.wrapping_add(n)) else {
+            break;
+        };
+        let name = String::from_utf8_lossy(name).into_owned();
+        let at = name_at.wrapping_add(nc.wrapping_abs() as isize as usize);
+        let Some(next) = section.get(at..at.wrapping_add(2)) else {
+            break;
+        };
+        let next = usize::from(proc.u16(next));
+        if id < 0 {
+            groups.push((id.wrapping_abs(), name));
+        } else if let (Some(&kind), Some(&nd)) = (
+            section.get(at.wrapping_add(2)),
+            section.get(at.wrapping_add(3)),
+        ) {
+            let kind = kind as i8;
+            let dims_at = at.wrapping_add(4);
+            let dims = section
+                .get(dims_at..dims_at.wrapping_add(usize::from(nd)))
+                .unwrap_or(&[]);
+            let count = dims
+                .iter()
+                .filter(|&&d| d != 0 && (kind == -1 || d != 1))
+                .try_fold(1usize, |c, &d| c.checked_mul(usize::from(d)))
+                .unwrap_or(usize::MAX);
+            let start = dims_at.wrapping_add(usize::from(nd));
+            let size = count.saturating_mul(usize::from(kind.unsigned_abs()));
+            let data = start
+                .checked_add(size)
+                .and_then(|end| section.get(start..end))
+                .unwrap_or(&[]);
+            params.push(RawParameter {
+                group_id: id,
+                name: name.to_ascii_uppercase(),
+                kind,
+                count,
+                data,
+            });
+        }
+        let following = at.wrapping_add(next);
+        if following <= i {
+            return Err(i);
+        }
+        i = following;
+    }
+    Ok((groups, params))
+}
+
+/// The facts of a C3D file that the `c3dio` crate trusts for its allocations, read and
+/// checked before it sees the file (a header count is never trusted: every frame it
+/// announces must be in the file).
+fn check_layout(bytes: &[u8], file: &str) -> Result<(), ImportError> {
+    let bad = |m: String| Err(ImportError::file(file, m));
+    let len = bytes.len();
+    if len < 512 {
+        return bad(format!(
+            "{len} bytes: shorter than the 512-byte C3D header (truncated, or not a C3D file)"
+        ));
+    }
+    let h = &bytes[..512];
+    if h[1] != 0x50 {
+        return bad(format!(
+            "not a C3D file: header byte 2 is 0x{:02x}, not the C3D key 0x50",
+            h[1]
+        ));
+    }
+    let p = usize::from(h[0]);
+    if p < 2 {
+        return bad(format!(
+            "header byte 1: the parameter section starts at block {p}; it must be block 2 or later (block 1 is the header)"
+        ));
+    }
+    if len < 512 * p {
+        return bad(format!(
+            "the parameter section (block {p}) starts past the end of the file ({len} bytes; truncated?)"
+        ));
+    }
+    let pb = &bytes[512 * (p - 1)..512 * p];
+    let proc = match pb[3] {
+        0x54 => Processor::Intel,
+        0x55 => Processor::Dec,
+        0x56 => Processor::Mips,
+        other => {
+            return bad(format!(
+                "the parameter section's processor type is {other}; C3D knows 84 (Intel), 85 (DEC) and 86 (MIPS)"
+            ))
+        }
+    };
+    let n_blocks = usize::from(pb[2]).max(1);
+    let d = usize::from(proc.u16(&h[16..18]));
+    if d < p + n_blocks {
+        return bad(format!(
+            "header word 9: the data section starts at block {d}, before the end of the parameter section (blocks {p} to {})",
+            p + n_blocks - 1
+        ));
+    }
+    if len < 512 * d {
+        return bad(format!(
+            "the data section (block {d}) starts past the end of the file ({len} bytes; truncated?)"
+        ));
+    }
+    let markers = u64::from(proc.u16(&h[2..4]));
+    let analog_per_frame = u64::from(proc.u16(&h[4..6]));
+    let (first, last) = (proc.u16(&h[6..8]), proc.u16(&h[8..10]));
+    let float = proc.f32(&h[12..16]) <= 0.0;
+    let per_channel = u64::from(proc.u16(&h[18..20]));
+    if last < first {
+        return bad(format!(
+            "header words 4 and 5: the last frame {last} is before the first {first}"
+        ));
+    }
+    let (point_bytes, analog_bytes) = if float { (16, 4) } else { (8, 2) };
+    let frame_bytes = markers * point_bytes + analog_per_frame * analog_bytes;
+    if frame_bytes == 0 {
+        return bad(
+            "the header gives 0 markers and 0 analog samples per frame: there is no data"
+                .to_string(),
+        );
+    }
+    let frames = u64::from(last - first) + 1;
+    let data_len = (len - 512 * (d - 1)) as u64;
+    if frames * frame_bytes > data_len {
+        return bad(format!(
+            "the header says frames {first} to {last} ({frames} frames of {frame_bytes} bytes), but the data section holds {data_len} bytes (truncated file?)"
+        ));
+    }
+    // The parameters the parser sizes its tables from (it reads the section from block 2).
+    let (groups, params) = walk_parameters(&bytes[512..512 * (d - 1)], proc).or_else(|at| {
+        Err(ImportError::file(
+            file,
+            format!(
+                "the parameter record at byte {} points back to itself or before it",
+                512 + at + 1
+            ),
+        ))
+    })?;
+    let group = |name: &str| groups.iter().rev().find(|g| g.1 == name).map(|g| g.0);
+    let find = |g: &str, n: &str| {
+        let id = group(g)?;
+        params
+            .iter()
+            .rev()
+            .find(|q| q.group_id == id && q.name == n)
+    };
+    let used = match find("ANALOG", "USED") {
+        Some(q) if q.kind == 2 && q.count == 1 && q.data.len() >= 2 => {
+            u64::from(proc.i16(q.data) as u16)
+        }
+        _ => 0,
+    };
+    if analog_per_frame != used * per_channel {
+        return bad(format!(
+            "the header's {analog_per_frame} analog samples per frame are not ANALOG:USED {used} times the {per_channel} samples per channel (header word 10)"
+        ));
+    }
+    for name in ["FRAMES", "LONG_FRAMES"] {
+        if let Some(q) = find("POINT", name) {
+            if q.kind == 4 && q.data.len() >= 4 {
+                let v = proc.f32(q.data);
+                if !(v.is_finite() && (0.0..=u32::MAX as f32).contains(&v)) {
+                    return bad(format!("POINT:{name} {v:e} is not a frame count"));
+                }
+            }
+        }
+    }
+    let field = |n: &str| {
+        find("TRIAL", n)
+            .filter(|q| q.kind == 2 && q.count == 2 && q.data.len() >= 4)
+            .map(|q| {
+                // As the parser computes it: the high word times 65535 in 16 bits.
+                let (lo, hi) = (
+                    proc.i16(&q.data[..2]) as u16,
+                    proc.i16(&q.data[2..4]) as u16,
+                );
+                u64::from(lo) + u64::from(hi.wrapping_mul(65535))
+            })
+    };
+    if let (Some(s), Some(e)) = (field("ACTUAL_START_FIELD"), field("ACTUAL_END_FIELD")) {
+        if e < s {
+            return bad(format!(
+                "TRIAL:ACTUAL_END_FIELD {e} is before TRIAL:ACTUAL_START_FIELD {s}"
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Read the markers of a C3D file from its bytes (`file` names it in messages).
+///
+/// The header and the counts in the parameter section are checked first (the parameter
+/// section at block 2 or later, the data section after it and in the file, every frame the
+/// header announces present, the analog layout consistent), so that the `c3dio` parser never
+/// sizes a table from a count the file does not back; the parser then runs under
+/// [`super::catch_quietly`], so that a fault it panics on is an error and its panic text never
+/// reaches the user.
 pub fn parse_c3d(bytes: &[u8], file: &str) -> Result<Markers, ImportError> {
-    let parsed = std::panic::catch_unwind(|| c3dio::C3d::from_bytes(bytes).map_err(Box::new));
+    check_layout(bytes, file)?;
+    let parsed = super::catch_quietly(|| c3dio::C3d::from_bytes(bytes).map_err(Box::new));
     let c3d = match parsed {
         Ok(Ok(c)) => c,
         Ok(Err(e)) => {

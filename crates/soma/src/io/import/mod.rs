@@ -119,6 +119,34 @@ pub(crate) fn read_text(path: &Path) -> Result<String, ImportError> {
     })
 }
 
+thread_local! {
+    /// Set while [`catch_quietly`] runs its closure on this thread.
+    static QUIET: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Run `f`, catching a panic in it as `Err`, with the panic message (and backtrace, under
+/// `RUST_BACKTRACE`) suppressed: for third-party parsers (`c3dio`) that panic on malformed
+/// input. The panic hook is process-global, so it is replaced once by one that stays silent
+/// while this thread is inside `catch_quietly` and otherwise calls the hook it replaced:
+/// panics elsewhere, on any thread, are reported as before.
+pub(crate) fn catch_quietly<R>(
+    f: impl FnOnce() -> R + std::panic::UnwindSafe,
+) -> std::thread::Result<R> {
+    static HOOK: std::sync::Once = std::sync::Once::new();
+    HOOK.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !QUIET.with(std::cell::Cell::get) {
+                previous(info)
+            }
+        }));
+    });
+    let was = QUIET.with(|q| q.replace(true));
+    let r = std::panic::catch_unwind(f);
+    QUIET.with(|q| q.set(was));
+    r
+}
+
 /// Import a motion file (`.mot`, `.sto` or `.bvh`) for `model`, with `options`.
 pub fn load_motion(
     model: &Model,

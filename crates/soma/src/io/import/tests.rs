@@ -899,3 +899,188 @@ fn c3d_sample_file_reads() {
     }
     assert!(c3d::parse_c3d(b"not a c3d file at all", "x.c3d").is_err());
 }
+
+/// `PC_INT` with `patch` applied at byte offsets.
+fn pc_int_with(patch: &[(usize, &[u8])]) -> Vec<u8> {
+    let mut b = PC_INT.to_vec();
+    for (at, bytes) in patch {
+        b[*at..*at + bytes.len()].copy_from_slice(bytes);
+    }
+    b
+}
+
+/// The error message of reading `bytes` as a C3D file.
+fn c3d_error(bytes: &[u8]) -> String {
+    let e = c3d::parse_c3d(bytes, "h.c3d").unwrap_err();
+    assert_eq!((e.file.as_str(), e.line), ("h.c3d", None), "{e}");
+    e.message
+}
+
+#[test]
+fn c3d_parameter_block_0_is_an_error() {
+    let m = c3d_error(&pc_int_with(&[(0, &[0])]));
+    assert!(
+        m.contains("starts at block 0; it must be block 2 or later"),
+        "{m}"
+    );
+    let m = c3d_error(&pc_int_with(&[(0, &[1])]));
+    assert!(m.contains("starts at block 1;"), "{m}");
+    let m = c3d_error(&pc_int_with(&[(0, &[200])]));
+    assert!(
+        m.contains("(block 200) starts past the end of the file"),
+        "{m}"
+    );
+}
+
+#[test]
+fn c3d_data_block_0_is_an_error() {
+    // Header word 9 (bytes 17-18): the data start block; the parameter section is blocks 2
+    // to 12 in this file.
+    for d in [0u16, 1, 2, 12] {
+        let m = c3d_error(&pc_int_with(&[(16, &d.to_le_bytes())]));
+        assert!(
+            m.contains(&format!(
+                "starts at block {d}, before the end of the parameter section (blocks 2 to 12)"
+            )),
+            "{d}: {m}"
+        );
+    }
+    let m = c3d_error(&pc_int_with(&[(16, &u16::MAX.to_le_bytes())]));
+    assert!(m.contains("(block 65535) starts past the end"), "{m}");
+}
+
+#[test]
+fn c3d_header_frames_beyond_the_data_are_an_error() {
+    // 65535 markers in 65535 frames: the parser would size a 100 GB table from the header.
+    let start = std::time::Instant::now();
+    let m = c3d_error(&pc_int_with(&[
+        (2, &u16::MAX.to_le_bytes()),
+        (6, &1u16.to_le_bytes()),
+        (8, &u16::MAX.to_le_bytes()),
+    ]));
+    assert!(
+        m.contains("frames 1 to 65535 (65535 frames of 524408 bytes), but the data section holds 37376 bytes"),
+        "{m}"
+    );
+    assert!(start.elapsed().as_secs_f64() < 1.0);
+    let m = c3d_error(&pc_int_with(&[(6, &90u16.to_le_bytes())]));
+    assert!(
+        m.contains("the last frame 89 is before the first 90"),
+        "{m}"
+    );
+    let m = c3d_error(&pc_int_with(&[(2, &[0, 0]), (4, &[0, 0])]));
+    assert!(
+        m.contains("0 markers and 0 analog samples per frame"),
+        "{m}"
+    );
+    let m = c3d_error(&pc_int_with(&[(1, &[0x51])]));
+    assert!(m.contains("not the C3D key 0x50"), "{m}");
+    let m = c3d_error(&PC_INT[..511]);
+    assert!(
+        m.contains("511 bytes: shorter than the 512-byte C3D header"),
+        "{m}"
+    );
+}
+
+#[test]
+fn c3d_analog_counts_that_disagree_are_an_error() {
+    // No analog samples per frame in the header, but ANALOG:USED 16 channels of 4 samples:
+    // the parser would size its analog table from the parameters and then index past the
+    // frame.
+    let m = c3d_error(&pc_int_with(&[(4, &[0, 0])]));
+    assert!(
+        m.contains("the header's 0 analog samples per frame are not ANALOG:USED 16 times the 4 samples per channel"),
+        "{m}"
+    );
+    let m = c3d_error(&pc_int_with(&[(18, &u16::MAX.to_le_bytes())]));
+    assert!(m.contains("not ANALOG:USED 16 times the 65535"), "{m}");
+}
+
+#[test]
+fn c3d_point_frames_of_1e30_is_an_error() {
+    // POINT:FRAMES (its type at byte 5055, its data at 5057, 1-based) made a REAL 1e30.
+    let mut patch: Vec<(usize, &[u8])> = vec![(5054, &[4])];
+    let v = 1e30f32.to_le_bytes();
+    patch.push((5056, &v));
+    let m = c3d_error(&pc_int_with(&patch));
+    assert!(m.contains("POINT:FRAMES 1e30 is not a frame count"), "{m}");
+}
+
+/// `PC_INT` with a TRIAL group and its ACTUAL_START_FIELD / ACTUAL_END_FIELD (low word, high
+/// word) appended to the parameter section, where its last record ends (byte 5749).
+fn trial(start: [i16; 2], end: [i16; 2]) -> Vec<u8> {
+    let mut rec: Vec<u8> = vec![5, (-6i8) as u8];
+    rec.extend(b"TRIAL");
+    rec.extend([3, 0, 0]);
+    for (name, v) in [("ACTUAL_START_FIELD", start), ("ACTUAL_END_FIELD", end)] {
+        rec.extend([name.len() as u8, 6]);
+        rec.extend(name.as_bytes());
+        rec.extend([10, 0, 2, 1, 2]);
+        rec.extend(v[0].to_le_bytes());
+        rec.extend(v[1].to_le_bytes());
+        rec.push(0);
+    }
+    pc_int_with(&[(5748, &rec)])
+}
+
+#[test]
+fn c3d_actual_end_field_before_start_is_an_error() {
+    let m = c3d_error(&trial([100, 0], [5, 0]));
+    assert!(
+        m.contains("TRIAL:ACTUAL_END_FIELD 5 is before TRIAL:ACTUAL_START_FIELD 100"),
+        "{m}"
+    );
+    // In order, the file reads (its 89 frames).
+    let mk = c3d::parse_c3d(&trial([1, 0], [89, 0]), "t.c3d").unwrap();
+    assert_eq!(mk.positions.len(), 89);
+}
+
+#[test]
+fn c3d_parser_panic_is_an_error_without_panic_text() {
+    // ACTUAL_END_FIELD's high word 2: the parser multiplies it by 65535 in 16 bits, which
+    // overflows (a panic where overflow checks are on, as in test builds; a wrapped 65534
+    // frames, cut to the data, where they are off).
+    let r = c3d::parse_c3d(&trial([1, 0], [0, 2]), "p.c3d");
+    if cfg!(debug_assertions) {
+        let e = r.unwrap_err();
+        assert!(e.message.contains("the C3D reader failed on it"), "{e}");
+    } else {
+        assert_eq!(r.unwrap().positions.len(), 89);
+    }
+}
+
+#[test]
+fn c3d_single_byte_corruptions_are_errors_or_reads() {
+    // Every byte of the header and the parameter section set to 0x00, 0x80 and 0xff in turn:
+    // each is read or refused, none takes the process down, none takes long.
+    let start = std::time::Instant::now();
+    let mut refused = 0;
+    for at in 0..512 * 12 {
+        for v in [0x00u8, 0x80, 0xff] {
+            if PC_INT[at] == v {
+                continue;
+            }
+            if c3d::parse_c3d(&pc_int_with(&[(at, &[v])]), "c.c3d").is_err() {
+                refused += 1;
+            }
+        }
+    }
+    assert!(refused > 0);
+    let took = start.elapsed().as_secs_f64();
+    assert!(took < 30.0, "{took} s");
+}
+
+#[test]
+fn c3d_parameter_record_pointing_back_is_an_error() {
+    // The FPLOC group record (byte 3307) given a name length of -128 steps back 128 bytes, to
+    // an offset of 126 that leads to itself: the parser (built without overflow checks) would
+    // walk this loop forever, adding a group each time round.
+    let m = c3d_error(&pc_int_with(&[
+        (3306, &[0x80]),
+        (3180, &126u16.to_le_bytes()),
+    ]));
+    assert!(
+        m.contains("the parameter record at byte 3307 points back to itself or before it"),
+        "{m}"
+    );
+}
