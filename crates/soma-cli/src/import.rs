@@ -237,6 +237,26 @@ fn soma_mot(model: &Model, m: &Motion) -> Result<String, CliError> {
     Ok(s)
 }
 
+/// A label from a file as shown in a summary: control characters (tab, newline, escape)
+/// written as Rust escapes (`\t`, `\n`, `\u{1b}`), so that a label cannot break the lines
+/// or drive the terminal.
+fn printable(label: &str) -> std::borrow::Cow<'_, str> {
+    if !label.chars().any(char::is_control) {
+        return label.into();
+    }
+    label
+        .chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_default().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect::<String>()
+        .into()
+}
+
 /// `soma import FILE`: a summary of a motion (.mot, .sto, .bvh) or marker (.c3d) file; with
 /// `-o`, the motion as a soma .mot, or the markers as .csv or .trc.
 pub fn import(
@@ -266,7 +286,7 @@ pub fn import(
         let _ = writeln!(s, "units:   {} (written in m)", m.units);
         let _ = writeln!(s, "markers: {}", m.labels.len());
         for (l, c) in m.labels.iter().zip(&seen) {
-            let _ = writeln!(s, "  {l:<16} seen in {c} of {n} frames");
+            let _ = writeln!(s, "  {:<16} seen in {c} of {n} frames", printable(l));
         }
         if let Some(o) = output {
             let lower = o.to_ascii_lowercase();

@@ -464,3 +464,203 @@ golden!(
     "-o",
     "m.csv"
 );
+
+// Hostile motion and marker files (issue 14): each a clean error, one line naming the file,
+// exit 1, no panic text (also under RUST_BACKTRACE), within a second or two.
+
+// BVH header counts: never allocated from.
+bad_golden!(
+    bvh_frames_count_overflow_is_an_error,
+    "cmu-like.bvh",
+    "Frames: 3",
+    "Frames: 18446744073709551615",
+    "t.bvh",
+    "import",
+    "t.bvh"
+);
+bad_golden!(
+    bvh_frames_count_four_billion_is_an_error,
+    "cmu-like.bvh",
+    "Frames: 3",
+    "Frames: 4000000000",
+    "t.bvh",
+    "import",
+    "t.bvh"
+);
+
+/// Run `soma args` in `dir` with `RUST_BACKTRACE` set to `backtrace`: (exit status, stdout,
+/// stderr, seconds taken).
+fn soma_env(dir: &Path, args: &[&str], backtrace: &str) -> (i32, String, String, f64) {
+    let start = std::time::Instant::now();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_soma"))
+        .args(args)
+        .current_dir(dir)
+        .env("RUST_BACKTRACE", backtrace)
+        .output()
+        .expect("run soma");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+        start.elapsed().as_secs_f64(),
+    )
+}
+
+/// `soma import NAME` on `bytes` written to NAME fails cleanly, with and without
+/// RUST_BACKTRACE: exit 1, nothing on stdout, one line on stderr naming the file and holding
+/// `what`, no panic text, within `seconds`. Returns that line.
+fn refused(test: &str, name: &str, bytes: &[u8], what: &str, seconds: f64) -> String {
+    let d = scratch(test);
+    std::fs::write(d.join(name), bytes).unwrap();
+    let mut line = String::new();
+    for bt in ["0", "1", "full"] {
+        let (code, out, err, took) = soma_env(&d, &["import", name], bt);
+        assert_eq!(code, 1, "RUST_BACKTRACE={bt}: {err}");
+        assert!(out.is_empty(), "{out}");
+        assert_eq!(err.lines().count(), 1, "RUST_BACKTRACE={bt}: {err}");
+        assert!(err.contains(name) && err.contains(what), "{err}");
+        for panic_text in [
+            "panicked",
+            "backtrace",
+            "stack",
+            "RUST_BACKTRACE",
+            "overflow",
+        ] {
+            assert!(!err.contains(panic_text), "RUST_BACKTRACE={bt}: {err}");
+        }
+        assert!(took < seconds, "{took} s");
+        line = err;
+    }
+    line
+}
+
+#[test]
+fn bvh_30000_joints_deep_is_an_error() {
+    let depth = 30_000;
+    let mut s = String::from("HIERARCHY\nROOT J0\n{\nOFFSET 0 0 0\nCHANNELS 1 Zrotation\n");
+    for i in 1..depth {
+        s.push_str(&format!(
+            "JOINT J{i}\n{{\nOFFSET 0 1 0\nCHANNELS 1 Zrotation\n"
+        ));
+    }
+    s.push_str(&"}\n".repeat(depth));
+    s.push_str("MOTION\nFrames: 1\nFrame Time: 0.01\n");
+    s.push_str(&"0 ".repeat(depth));
+    s.push('\n');
+    let line = refused(
+        "deep",
+        "deep.bvh",
+        s.as_bytes(),
+        "nested more than 256 deep",
+        2.0,
+    );
+    assert!(line.contains("deep.bvh:1026:"), "{line}");
+}
+
+/// The C3D fixture with `patch` applied at byte offsets.
+fn c3d_with(patch: &[(usize, &[u8])]) -> Vec<u8> {
+    let mut b = std::fs::read(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../soma/tests/fixtures/c3d-org-sample02-pc_int.c3d"),
+    )
+    .unwrap();
+    for (at, bytes) in patch {
+        b[*at..*at + bytes.len()].copy_from_slice(bytes);
+    }
+    b
+}
+
+#[test]
+fn c3d_parameter_block_0_is_an_error() {
+    let line = refused(
+        "c3d-param0",
+        "p0.c3d",
+        &c3d_with(&[(0, &[0])]),
+        "the parameter section starts at block 0; it must be block 2 or later",
+        2.0,
+    );
+    insta::assert_snapshot!(line);
+}
+
+#[test]
+fn c3d_data_block_0_is_an_error() {
+    let line = refused(
+        "c3d-data0",
+        "d0.c3d",
+        &c3d_with(&[(16, &[0, 0])]),
+        "the data section starts at block 0, before the end of the parameter section",
+        2.0,
+    );
+    insta::assert_snapshot!(line);
+}
+
+#[test]
+fn c3d_header_frames_beyond_the_data_are_an_error() {
+    refused(
+        "c3d-frames",
+        "f.c3d",
+        &c3d_with(&[(2, &[0xff, 0xff]), (8, &[0xff, 0xff])]),
+        "frames 1 to 65535 (65535 frames of 524408 bytes), but the data section holds 37376 bytes",
+        2.0,
+    );
+}
+
+#[test]
+fn c3d_parser_panic_prints_no_panic_text() {
+    // A TRIAL group appended to the parameter section whose ACTUAL_END_FIELD high word (2)
+    // overflows the parser's 16-bit arithmetic: a panic inside c3dio where overflow checks are
+    // on (test builds), which must reach the user as one clean line.
+    let mut rec: Vec<u8> = vec![5, (-6i8) as u8];
+    rec.extend(b"TRIAL");
+    rec.extend([3, 0, 0]);
+    for (name, v) in [
+        ("ACTUAL_START_FIELD", [1i16, 0]),
+        ("ACTUAL_END_FIELD", [0, 2]),
+    ] {
+        rec.extend([name.len() as u8, 6]);
+        rec.extend(name.as_bytes());
+        rec.extend([10, 0, 2, 1, 2]);
+        rec.extend(v[0].to_le_bytes());
+        rec.extend(v[1].to_le_bytes());
+        rec.push(0);
+    }
+    let bytes = c3d_with(&[(5748, &rec)]);
+    if cfg!(debug_assertions) {
+        refused(
+            "c3d-panic",
+            "p.c3d",
+            &bytes,
+            "the C3D reader failed on it",
+            2.0,
+        );
+    }
+}
+
+#[test]
+fn c3d_labels_with_comma_quote_tab_or_formula_are_written_safely() {
+    let d = scratch("c3d-labels");
+    let b = c3d_with(&[(5260, b"a,\"b"), (5264, b"t\tab"), (5268, b"=c|x")]);
+    std::fs::write(d.join("l.c3d"), b).unwrap();
+    let r = soma_in(&d, &["import", "l.c3d", "-o", "l.csv"]);
+    assert!(r.starts_with("exit: 0"), "{r}");
+    // The summary shows the tab as an escape, each marker on its own line.
+    assert!(r.contains("\n  t\\tab "), "{r}");
+    assert_eq!(r.lines().filter(|l| l.contains(" seen in ")).count(), 36);
+    let csv = read(&d, "l.csv");
+    let header = csv.lines().next().unwrap();
+    assert!(
+        header.starts_with(
+            "frame,time_s,\"a,\"\"b.x_m\",\"a,\"\"b.y_m\",\"a,\"\"b.z_m\",t\tab.x_m,t\tab.y_m,t\tab.z_m,'=c|x.x_m,"
+        ),
+        "{header}"
+    );
+    let r = soma_in(&d, &["import", "l.c3d", "-o", "l.trc"]);
+    assert!(r.starts_with("exit: 0"), "{r}");
+    let trc = read(&d, "l.trc");
+    let names = trc.lines().nth(3).unwrap();
+    assert!(
+        names.starts_with("Frame#\tTime\ta,\"b\t\t\tt_ab\t\t\t=c|x\t\t\t"),
+        "{names}"
+    );
+    assert_eq!(names.split('\t').count(), 2 + 3 * 36);
+}

@@ -402,11 +402,15 @@ impl Markers {
     }
 
     /// The markers as CSV: `frame,time_s,<label>.x_m,<label>.y_m,<label>.z_m,...`, empty
-    /// fields where a marker is missing.
+    /// fields where a marker is missing; each column name quoted and neutralized by
+    /// [`crate::io::csv_text_field`] (RFC 4180; a leading `= + - @` prefixed with `'`).
     pub fn to_csv(&self) -> String {
         let mut s = String::from("frame,time_s");
         for l in &self.labels {
-            s.push_str(&format!(",{l}.x_m,{l}.y_m,{l}.z_m"));
+            for axis in ["x", "y", "z"] {
+                s.push(',');
+                s.push_str(&crate::io::csv_text_field(&format!("{l}.{axis}_m")));
+            }
         }
         s.push('\n');
         for (f, row) in self.positions.iter().enumerate() {
@@ -423,10 +427,14 @@ impl Markers {
     }
 
     /// The markers as an OpenSim `.trc` file (PathFileType 4, (X/Y/Z), units m, the file's
-    /// axes), empty fields where a marker is missing.
+    /// axes), empty fields where a marker is missing; control characters (tab, CR, LF) in the
+    /// labels and `name` written as `_` ([`crate::io::tsv_text_field`]).
     pub fn to_trc(&self, name: &str) -> String {
         let n = self.positions.len();
-        let mut s = format!("PathFileType\t4\t(X/Y/Z)\t{name}\n");
+        let mut s = format!(
+            "PathFileType\t4\t(X/Y/Z)\t{}\n",
+            crate::io::tsv_text_field(name)
+        );
         s.push_str("DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n");
         s.push_str(&format!(
             "{r}\t{r}\t{n}\t{}\tm\t{r}\t{}\t{n}\n",
@@ -436,7 +444,7 @@ impl Markers {
         ));
         s.push_str("Frame#\tTime");
         for l in &self.labels {
-            s.push_str(&format!("\t{l}\t\t"));
+            s.push_str(&format!("\t{}\t\t", crate::io::tsv_text_field(l)));
         }
         s.push_str("\n\t");
         for i in 1..=self.labels.len() {

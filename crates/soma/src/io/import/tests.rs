@@ -1084,3 +1084,74 @@ fn c3d_parameter_record_pointing_back_is_an_error() {
         "{m}"
     );
 }
+
+/// `PC_INT` with its first POINT:LABELS (4 characters each, from byte 5261) replaced.
+fn pc_int_labelled(labels: &[&[u8; 4]]) -> Vec<u8> {
+    let mut b = PC_INT.to_vec();
+    for (i, l) in labels.iter().enumerate() {
+        b[5260 + 4 * i..5264 + 4 * i].copy_from_slice(*l);
+    }
+    b
+}
+
+/// The fields of one CSV record (RFC 4180: quoted fields, doubled quotes; no newline in a
+/// field here).
+fn csv_record(line: &str) -> Vec<String> {
+    let (mut fields, mut f, mut quoted, mut chars) =
+        (Vec::new(), String::new(), false, line.chars().peekable());
+    while let Some(c) = chars.next() {
+        match (c, quoted) {
+            ('"', false) if f.is_empty() => quoted = true,
+            ('"', true) if chars.peek() == Some(&'"') => {
+                f.push('"');
+                chars.next();
+            }
+            ('"', true) => quoted = false,
+            (',', false) => fields.push(std::mem::take(&mut f)),
+            _ => f.push(c),
+        }
+    }
+    fields.push(f);
+    fields
+}
+
+#[test]
+fn c3d_labels_with_comma_quote_or_tab_keep_the_csv_and_trc_columns() {
+    let b = pc_int_labelled(&[b"a,\"b", b"t\tab", b"q\"\"q"]);
+    let mk = c3d::parse_c3d(&b, "l.c3d").unwrap();
+    assert_eq!(&mk.labels[..3], ["a,\"b", "t\tab", "q\"\"q"]);
+    let csv = mk.to_csv();
+    let header = csv_record(csv.lines().next().unwrap());
+    assert_eq!(header.len(), 2 + 3 * 36);
+    assert_eq!(header[2..5], ["a,\"b.x_m", "a,\"b.y_m", "a,\"b.z_m"]);
+    assert_eq!(header[5], "t\tab.x_m");
+    assert_eq!(header[8], "q\"\"q.x_m");
+    assert!(csv.starts_with("frame,time_s,\"a,\"\"b.x_m\","), "{csv}");
+    for l in csv.lines().skip(1) {
+        assert_eq!(l.split(',').count(), 2 + 3 * 36);
+    }
+    let trc = mk.to_trc("l\t.trc");
+    let lines: Vec<&str> = trc.lines().collect();
+    assert_eq!(lines[0], "PathFileType\t4\t(X/Y/Z)\tl_.trc");
+    let names: Vec<&str> = lines[3].split('\t').collect();
+    // Frame#, Time, then each marker name and two empty fields.
+    assert_eq!(names.len(), 2 + 3 * 36);
+    assert_eq!(names[2..6], ["a,\"b", "", "", "t_ab"]);
+    for l in &lines[6..] {
+        assert_eq!(l.split('\t').count(), 2 + 3 * 36);
+    }
+}
+
+#[test]
+fn c3d_label_formula_is_neutralized_in_csv() {
+    let b = pc_int_labelled(&[b"=c|x", b"+SUM", b"-2+3", b"@A1 "]);
+    let mk = c3d::parse_c3d(&b, "f.c3d").unwrap();
+    let csv = mk.to_csv();
+    let header = csv_record(csv.lines().next().unwrap());
+    assert_eq!(header[2], "'=c|x.x_m");
+    assert_eq!(header[5], "'+SUM.x_m");
+    assert_eq!(header[8], "'-2+3.x_m");
+    assert_eq!(header[11], "'@A1.x_m");
+    // Numbers, negative ones too, are left alone.
+    assert!(csv.lines().skip(1).any(|l| l.contains(",-")));
+}
