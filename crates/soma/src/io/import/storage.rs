@@ -118,11 +118,16 @@ pub fn parse_storage(text: &str, file: &str) -> Result<Storage, ImportError> {
                     n_rows = Some((n, ln));
                 }
             }
-            "range" if rest.len() != 2 || rest.iter().any(|w| w.parse::<f64>().is_err()) => {
+            "range"
+                if rest.len() != 2
+                    || rest
+                        .iter()
+                        .any(|w| !w.parse::<f64>().is_ok_and(f64::is_finite)) =>
+            {
                 return Err(ImportError::at(
                     file,
                     ln,
-                    "header range: needs two numbers, `range START END`",
+                    "header range: needs two finite numbers, `range START END`",
                 ));
             }
             "range" => {}
@@ -154,14 +159,13 @@ pub fn parse_storage(text: &str, file: &str) -> Result<Storage, ImportError> {
             ),
         ));
     }
-    if let Some(d) = labels[1..]
-        .iter()
-        .position(|l| labels[1..].iter().filter(|m| *m == l).count() > 1)
-    {
+    // One pass with a set (a scan per label was quadratic in the columns).
+    let mut seen = std::collections::HashSet::with_capacity(labels.len());
+    if let Some(twice) = labels[1..].iter().find(|l| !seen.insert(l.as_str())) {
         return Err(ImportError::at(
             file,
             labels_line,
-            format!("the column label `{}` appears twice", labels[1 + d]),
+            format!("the column label `{twice}` appears twice"),
         ));
     }
     if let Some((n, ln)) = n_cols {

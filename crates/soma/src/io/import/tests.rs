@@ -248,6 +248,40 @@ fn storage_faults_name_the_line() {
 }
 
 #[test]
+fn storage_range_nan_is_an_error() {
+    for range in ["range 0 NaN", "range inf 1", "range 0 x"] {
+        let text = format!("x.mot\ndatacolumns 2\n{range}\nendheader\ntime\ta\n0\t1\n");
+        let (l, msg) = err_line(parse_storage(&text, "f.mot"));
+        assert_eq!(l, Some(3), "{range}: {msg}");
+        assert!(msg.contains("two finite numbers"), "{msg}");
+    }
+}
+
+#[test]
+fn storage_60000_columns_read_in_linear_time() {
+    // The duplicate-label check was a scan of all labels per label (quadratic).
+    let n = 60_000;
+    let labels: Vec<String> = (0..n).map(|i| format!("c{i}")).collect();
+    let text = format!(
+        "version=1\nendheader\ntime\t{}\n0\t{}\n",
+        labels.join("\t"),
+        vec!["1"; n].join("\t")
+    );
+    let start = std::time::Instant::now();
+    let t = parse_storage(&text, "wide.mot").unwrap();
+    let took = start.elapsed().as_secs_f64();
+    assert_eq!(t.labels.len(), n + 1);
+    assert!(took < 1.0, "{took} s for {n} columns");
+    let dup = text.replacen("\tc59999\n", "\tc17\n", 1);
+    let (l, msg) = err_line(parse_storage(&dup, "wide.mot"));
+    assert_eq!(l, Some(3));
+    assert!(
+        msg.contains("the column label `c17` appears twice"),
+        "{msg}"
+    );
+}
+
+#[test]
 fn mapping_faults_name_the_line() {
     let m = model();
     let table = parse_storage("endheader\ntime\ttilt\tknee\n0\t1\t2\n", "f.mot").unwrap();
