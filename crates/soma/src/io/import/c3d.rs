@@ -3,8 +3,10 @@
 //! marker's position per frame, converted to metres in the file's laboratory axes. A point
 //! with a negative residual is missing in that frame (the C3D convention).
 //!
-//! A file that is not a C3D file, or one cut short, is an [`ImportError`]; the parser is run
-//! so that a malformed file cannot take the process down (a panic inside it becomes an error).
+//! A file that is not a C3D file, or one cut short, is an [`ImportError`]. The header and the
+//! parameter counts the parser sizes its tables from are checked before it runs (see
+//! [`parse_c3d`] and docs/motion-import.md), and the parser runs so that a malformed file
+//! cannot take the process down: a panic inside it becomes an error, without panic text.
 
 use super::ImportError;
 use nalgebra::Vector3;
