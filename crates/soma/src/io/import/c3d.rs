@@ -29,8 +29,8 @@ pub struct Markers {
     pub positions: Vec<Vec<Option<Vector3<f64>>>>,
 }
 
-/// Metres per unit of a POINT:UNITS value.
-fn unit_scale(units: &str) -> Option<f64> {
+/// Metres per unit of a POINT:UNITS (C3D) or Units (TRC) value: mm, cm, m, in.
+pub(crate) fn unit_scale(units: &str) -> Option<f64> {
     match units.trim().to_ascii_lowercase().as_str() {
         "mm" => Some(1e-3),
         "cm" => Some(1e-2),

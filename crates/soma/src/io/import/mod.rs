@@ -7,9 +7,10 @@
 //! | `bvh.rs` | Biovision Hierarchy `.bvh`: skeleton and motion, any channel order |
 //! | `skeleton.rs` | the mapping of a BVH skeleton onto soma's 17 bodies, the CMU default |
 //! | `c3d.rs` | C3D marker trajectories (points only) |
+//! | `trc.rs` | TRC marker trajectories (OpenSim / Motion Analysis, as soma writes them) |
 //!
-//! Every importer returns a [`crate::motion::Motion`] for a given model (or, for C3D, the
-//! markers), or an [`ImportError`] that names the file and the 1-based line.
+//! Every importer returns a [`crate::motion::Motion`] for a given model (or, for C3D and TRC,
+//! the markers), or an [`ImportError`] that names the file and the 1-based line.
 
 #![allow(non_snake_case)]
 
@@ -18,6 +19,7 @@ pub mod c3d;
 pub mod mapping;
 pub mod skeleton;
 pub mod storage;
+pub mod trc;
 
 use crate::model::Model;
 use crate::motion::Motion;
@@ -108,11 +110,17 @@ pub(crate) fn read_text(path: &Path) -> Result<String, ImportError> {
     let shown = path.display().to_string();
     let bytes =
         std::fs::read(path).map_err(|e| ImportError::file(&shown, format!("cannot read: {e}")))?;
+    utf8_text(bytes, &shown)
+}
+
+/// The bytes of a file named `shown` as text: an error at the line of the first byte that is
+/// not UTF-8.
+pub(crate) fn utf8_text(bytes: Vec<u8>, shown: &str) -> Result<String, ImportError> {
     String::from_utf8(bytes).map_err(|e| {
         let at = e.utf8_error().valid_up_to();
         let text = String::from_utf8_lossy(&e.as_bytes()[..at]).into_owned();
         ImportError::at(
-            &shown,
+            shown,
             crate::model::file::line_of(&text, at),
             "not UTF-8 text",
         )
@@ -159,11 +167,11 @@ pub fn load_motion(
         None if path
             .extension()
             .and_then(|e| e.to_str())
-            .is_some_and(|e| e.eq_ignore_ascii_case("c3d")) =>
+            .is_some_and(|e| e.eq_ignore_ascii_case("c3d") || e.eq_ignore_ascii_case("trc")) =>
         {
             return Err(ImportError::file(
                 &shown,
-                "a C3D file holds marker trajectories, not a motion of the model (segment frames from markers are not available): read the markers with `soma import`",
+                "a C3D or TRC file holds marker trajectories, not a motion of the model (segment frames from markers are not available): read the markers with `soma import`",
             ))
         }
         None => {

@@ -1189,3 +1189,115 @@ fn c3d_label_formula_is_neutralized_in_csv() {
     // Numbers, negative ones too, are left alone.
     assert!(csv.lines().skip(1).any(|l| l.contains(",-")));
 }
+
+// ------------------------------------------------------------------------------------------
+// TRC
+// ------------------------------------------------------------------------------------------
+
+#[test]
+fn trc_written_by_soma_reads_back() {
+    let mk = c3d::parse_c3d(PC_INT, "pc_int.c3d").unwrap();
+    let text = mk.to_trc("pc_int.trc");
+    let back = trc::parse_trc(&text, "pc_int.trc").unwrap();
+    assert_eq!(back.labels, mk.labels);
+    assert_eq!(back.rate_hz, mk.rate_hz);
+    assert_eq!(back.first_frame, mk.first_frame);
+    assert_eq!(back.units, "m");
+    assert_eq!(back.positions.len(), mk.positions.len());
+    assert_eq!(back.visible_counts(), mk.visible_counts());
+    let mut worst = 0.0f64;
+    for (a, b) in mk.positions.iter().zip(&back.positions) {
+        for (p, q) in a.iter().zip(b) {
+            match (p, q) {
+                (Some(p), Some(q)) => worst = worst.max((p - q).amax()),
+                (None, None) => {}
+                _ => panic!("missing differs"),
+            }
+        }
+    }
+    // Written with 6 decimals in metres.
+    assert!(worst <= 5e-7, "{worst} m");
+    // And it writes the same again.
+    assert_eq!(back.to_trc("pc_int.trc"), text);
+    // From bytes, as a fuzzer calls it; CRLF line ends read the same.
+    let crlf = text.replace('\n', "\r\n");
+    assert_eq!(
+        trc::parse_trc_bytes(crlf.as_bytes(), "pc_int.trc").unwrap(),
+        back
+    );
+    let e = trc::parse_trc_bytes(b"PathFileType\t4\n\xff\n", "b.trc").unwrap_err();
+    assert_eq!(e.line, Some(2), "{e}");
+}
+
+#[test]
+fn trc_faults_name_the_line() {
+    let ok = "PathFileType\t4\t(X/Y/Z)\tt.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\n100\t100\t2\t2\tmm\nFrame#\tTime\tA\t\t\tB\t\t\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n\n1\t0.00\t1\t2\t3\t4\t5\t6\n2\t0.01\t1\t2\t3\n";
+    let t = trc::parse_trc(&ok, "t.trc").unwrap();
+    assert_eq!(t.labels, ["A", "B"]);
+    assert_eq!(t.positions[0][1], Some(Vector3::new(4e-3, 5e-3, 6e-3)));
+    // Trailing missing markers may be left out.
+    assert_eq!(t.positions[1][1], None);
+    let cases: Vec<(String, usize, &str)> = vec![
+        (
+            ok.replace("PathFileType", "Path"),
+            1,
+            "starts with `PathFileType`",
+        ),
+        (ok.replace("DataRate\t", "Rate\t"), 2, "no `DataRate`"),
+        (ok.replace("100\t100", "0\t100"), 3, "DataRate `0`"),
+        (ok.replace("100\t100", "NaN\t100"), 3, "DataRate `NaN`"),
+        (
+            ok.replace("\t2\t2\tmm", "\t2\t-2\tmm"),
+            3,
+            "NumMarkers `-2`",
+        ),
+        (
+            ok.replace("\t2\t2\tmm", "\t18446744073709551615\t2\tmm"),
+            8,
+            "2 frames, but NumFrames (line 3) says 18446744073709551615 (truncated",
+        ),
+        (ok.replace("\t2\t2\tmm", "\t1\t2\tmm"), 8, "says 1"),
+        (ok.replace("\tmm\n", "\tfeet\n"), 3, "Units `feet`"),
+        (
+            ok.replace("\t2\tmm", "\t3\tmm"),
+            4,
+            "2 marker names, but NumMarkers",
+        ),
+        (ok.replace("\tZ2\n", "\n"), 5, "5 component names"),
+        (ok.replace("Frame#", "Frame"), 4, "not `Frame#`"),
+        (ok.replace("4\t5\t6\n", "4\t5\t6\t7\n"), 7, "9 fields"),
+        (
+            ok.replace("\t4\t5\t6", "\t4\tnan\t6"),
+            7,
+            "marker B, Y: `nan`",
+        ),
+        (
+            ok.replace("\t4\t5\t6", "\t4\t\t6"),
+            7,
+            "all of X, Y, Z or none",
+        ),
+        (
+            ok.replace("2\t0.01", "2\t0.00"),
+            8,
+            "not after the previous row",
+        ),
+        (ok.replace("2\t0.01", "x\t0.01"), 8, "Frame# `x`"),
+        (ok.replace("2\t0.01", "2\tinf"), 8, "Time `inf`"),
+        (
+            ok[..ok.find("Frame#").unwrap()].to_string(),
+            3,
+            "the file ends where the marker names",
+        ),
+        (
+            ok.replace("\t2\t2\tmm", "\t0\t2\tmm")
+                .replace("1\t0.00\t1\t2\t3\t4\t5\t6\n2\t0.01\t1\t2\t3\n", ""),
+            6,
+            "no frames",
+        ),
+    ];
+    for (text, line, what) in cases {
+        let e = trc::parse_trc(&text, "t.trc").unwrap_err();
+        assert_eq!(e.line, Some(line), "{what}: {e}");
+        assert!(e.message.contains(what), "expected `{what}` in `{e}`");
+    }
+}
