@@ -8,6 +8,7 @@ use serde_json::json;
 use soma::inverse_motion::{inverse_dynamics_of_motion, InverseSettings, DEFAULT_CUTOFF_HZ};
 use soma::io::import::bvh::BvhAxes;
 use soma::io::import::c3d::load_c3d;
+use soma::io::import::trc::load_trc;
 use soma::io::import::{load_motion, ImportOptions, MotionFormat};
 use soma::model::Model;
 use soma::motion::Motion;
@@ -257,8 +258,8 @@ fn printable(label: &str) -> std::borrow::Cow<'_, str> {
         .into()
 }
 
-/// `soma import FILE`: a summary of a motion (.mot, .sto, .bvh) or marker (.c3d) file; with
-/// `-o`, the motion as a soma .mot, or the markers as .csv or .trc.
+/// `soma import FILE`: a summary of a motion (.mot, .sto, .bvh) or marker (.c3d, .trc) file;
+/// with `-o`, the motion as a soma .mot, or the markers as .csv or .trc.
 pub fn import(
     model: &Model,
     file: &str,
@@ -266,16 +267,20 @@ pub fn import(
     output: Option<&str>,
 ) -> Result<String, CliError> {
     let path = Path::new(file);
-    let is_c3d = path
+    let ext = path
         .extension()
         .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("c3d"));
+        .map(str::to_ascii_lowercase);
     let mut s = String::new();
-    if is_c3d {
-        let m = load_c3d(path)?;
+    if let Some(kind @ ("c3d" | "trc")) = ext.as_deref() {
+        let m = if kind == "c3d" {
+            load_c3d(path)?
+        } else {
+            load_trc(path)?
+        };
         let seen = m.visible_counts();
         let n = m.positions.len();
-        let _ = writeln!(s, "C3D markers: {file}");
+        let _ = writeln!(s, "{} markers: {file}", kind.to_ascii_uppercase());
         let _ = writeln!(
             s,
             "frames:  {n} at {} Hz from frame {} ({:.6} s)",

@@ -195,7 +195,7 @@ enum Command {
         #[arg(long, value_enum, default_value_t = Format::Text)]
         format: Format,
     },
-    /// A motion file (.mot, .sto, .bvh) or C3D marker file: a summary; with -o, the motion as
+    /// A motion file (.mot, .sto, .bvh) or marker file (.c3d, .trc): a summary; with -o, the motion as
     /// a soma .mot, or the markers as .csv or .trc (docs/motion-import.md).
     Import {
         /// The file.

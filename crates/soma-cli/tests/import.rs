@@ -664,3 +664,49 @@ fn c3d_labels_with_comma_quote_tab_or_formula_are_written_safely() {
     );
     assert_eq!(names.split('\t').count(), 2 + 3 * 36);
 }
+
+#[test]
+fn import_trc_reads_back_the_trc_soma_writes() {
+    let d = scratch("trc-round-trip");
+    let r = soma_in(&d, &["import", "pc_int.c3d", "-o", "m.trc"]);
+    assert!(r.starts_with("exit: 0"), "{r}");
+    let c3d = soma_in(&d, &["import", "pc_int.c3d", "-o", "a.csv"]);
+    let trc = soma_in(&d, &["import", "m.trc", "-o", "b.csv"]);
+    assert!(trc.starts_with("exit: 0"), "{trc}");
+    // The same markers, frames and visibility; units now m.
+    let body = |s: &str| {
+        s.lines()
+            .filter(|l| !l.starts_with("C3D") && !l.starts_with("TRC") && !l.starts_with("units"))
+            .map(|l| l.replace("a.csv", "b.csv"))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(body(&c3d), body(&trc));
+    assert!(trc.contains("TRC markers: m.trc\n") && trc.contains("units:   m (written in m)"));
+    // Its CSV is the C3D's: both from the same numbers, written with 6 decimals.
+    assert_eq!(read(&d, "a.csv"), read(&d, "b.csv"));
+    // TRC to TRC.
+    let r = soma_in(&d, &["import", "m.trc", "-o", "n.trc"]);
+    assert!(r.starts_with("exit: 0"), "{r}");
+    assert_eq!(
+        read(&d, "m.trc").replacen("m.trc", "n.trc", 1),
+        read(&d, "n.trc")
+    );
+}
+
+#[test]
+fn trc_frames_count_overflow_is_an_error() {
+    let d = scratch("trc-bad");
+    let r = soma_in(&d, &["import", "pc_int.c3d", "-o", "m.trc"]);
+    assert!(r.starts_with("exit: 0"), "{r}");
+    let text = read(&d, "m.trc").replacen("\t89\t36\t", "\t18446744073709551615\t36\t", 1);
+    let line = refused(
+        "trc-bad",
+        "t.trc",
+        text.as_bytes(),
+        "89 frames, but NumFrames (line 3) says 18446744073709551615 (truncated file?)",
+        2.0,
+    );
+    insta::assert_snapshot!(line);
+}
+
+golden!(err_inverse_trc_is_markers, "inverse", "--motion", "x.trc");

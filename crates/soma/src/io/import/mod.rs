@@ -155,6 +155,18 @@ pub(crate) fn catch_quietly<R>(
     r
 }
 
+/// `Some("C3D")` or `Some("TRC")` for a marker file's name (any case), else `None`.
+fn marker_file(path: &Path) -> Option<&'static str> {
+    let ext = path.extension()?.to_str()?;
+    if ext.eq_ignore_ascii_case("c3d") {
+        Some("C3D")
+    } else if ext.eq_ignore_ascii_case("trc") {
+        Some("TRC")
+    } else {
+        None
+    }
+}
+
 /// Import a motion file (`.mot`, `.sto` or `.bvh`) for `model`, with `options`.
 pub fn load_motion(
     model: &Model,
@@ -164,14 +176,13 @@ pub fn load_motion(
     let shown = path.display().to_string();
     let format = match options.format.or_else(|| MotionFormat::from_path(path)) {
         Some(f) => f,
-        None if path
-            .extension()
-            .and_then(|e| e.to_str())
-            .is_some_and(|e| e.eq_ignore_ascii_case("c3d") || e.eq_ignore_ascii_case("trc")) =>
-        {
+        None if marker_file(path).is_some() => {
             return Err(ImportError::file(
                 &shown,
-                "a C3D or TRC file holds marker trajectories, not a motion of the model (segment frames from markers are not available): read the markers with `soma import`",
+                format!(
+                    "a {} file holds marker trajectories, not a motion of the model (segment frames from markers are not available): read the markers with `soma import`",
+                    marker_file(path).unwrap_or_default()
+                ),
             ))
         }
         None => {
