@@ -237,14 +237,14 @@ fn check_layout(bytes: &[u8], file: &str) -> Result<(), ImportError> {
         ));
     }
     // The parameters the parser sizes its tables from (it reads the section from block 2).
-    let (groups, params) = walk_parameters(&bytes[512..512 * (d - 1)], proc).or_else(|at| {
-        Err(ImportError::file(
+    let (groups, params) = walk_parameters(&bytes[512..512 * (d - 1)], proc).map_err(|at| {
+        ImportError::file(
             file,
             format!(
                 "the parameter record at byte {} points back to itself or before it",
                 512 + at + 1
             ),
-        ))
+        )
     })?;
     let group = |name: &str| groups.iter().rev().find(|g| g.1 == name).map(|g| g.0);
     let find = |g: &str, n: &str| {

@@ -1089,9 +1089,9 @@ fn c3d_single_byte_corruptions_are_errors_or_reads() {
     // each is read or refused, none takes the process down, none takes long.
     let start = std::time::Instant::now();
     let mut refused = 0;
-    for at in 0..512 * 12 {
+    for (at, &was) in PC_INT[..512 * 12].iter().enumerate() {
         for v in [0x00u8, 0x80, 0xff] {
-            if PC_INT[at] == v {
+            if was == v {
                 continue;
             }
             if c3d::parse_c3d(&pc_int_with(&[(at, &[v])]), "c.c3d").is_err() {
@@ -1232,7 +1232,7 @@ fn trc_written_by_soma_reads_back() {
 #[test]
 fn trc_faults_name_the_line() {
     let ok = "PathFileType\t4\t(X/Y/Z)\tt.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\n100\t100\t2\t2\tmm\nFrame#\tTime\tA\t\t\tB\t\t\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n\n1\t0.00\t1\t2\t3\t4\t5\t6\n2\t0.01\t1\t2\t3\n";
-    let t = trc::parse_trc(&ok, "t.trc").unwrap();
+    let t = trc::parse_trc(ok, "t.trc").unwrap();
     assert_eq!(t.labels, ["A", "B"]);
     assert_eq!(t.positions[0][1], Some(Vector3::new(4e-3, 5e-3, 6e-3)));
     // Trailing missing markers may be left out.
