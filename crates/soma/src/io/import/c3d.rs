@@ -12,16 +12,16 @@ use super::ImportError;
 use nalgebra::Vector3;
 use std::path::Path;
 
-/// Marker trajectories from a C3D file.
+/// Marker trajectories from a C3D file (or a TRC file, [`super::trc`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Markers {
     /// The file (as given).
     pub file: String,
-    /// POINT:LABELS, trimmed.
+    /// The marker names (C3D POINT:LABELS, TRC line 4), trimmed.
     pub labels: Vec<String>,
     /// Frames per second.
     pub rate_hz: f64,
-    /// POINT:UNITS as written.
+    /// The length unit as written (C3D POINT:UNITS, TRC Units); positions are in m.
     pub units: String,
     /// The first frame's number (C3D frames count from 1).
     pub first_frame: usize,
