@@ -8,6 +8,7 @@ use serde_json::json;
 use soma::inverse_motion::{inverse_dynamics_of_motion, InverseSettings, DEFAULT_CUTOFF_HZ};
 use soma::io::import::bvh::BvhAxes;
 use soma::io::import::c3d::load_c3d;
+use soma::io::import::trc::load_trc;
 use soma::io::import::{load_motion, ImportOptions, MotionFormat};
 use soma::model::Model;
 use soma::motion::Motion;
@@ -237,8 +238,28 @@ fn soma_mot(model: &Model, m: &Motion) -> Result<String, CliError> {
     Ok(s)
 }
 
-/// `soma import FILE`: a summary of a motion (.mot, .sto, .bvh) or marker (.c3d) file; with
-/// `-o`, the motion as a soma .mot, or the markers as .csv or .trc.
+/// A label from a file as shown in a summary: control characters (tab, newline, escape)
+/// written as Rust escapes (`\t`, `\n`, `\u{1b}`), so that a label cannot break the lines
+/// or drive the terminal.
+fn printable(label: &str) -> std::borrow::Cow<'_, str> {
+    if !label.chars().any(char::is_control) {
+        return label.into();
+    }
+    label
+        .chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_default().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect::<String>()
+        .into()
+}
+
+/// `soma import FILE`: a summary of a motion (.mot, .sto, .bvh) or marker (.c3d, .trc) file;
+/// with `-o`, the motion as a soma .mot, or the markers as .csv or .trc.
 pub fn import(
     model: &Model,
     file: &str,
@@ -246,16 +267,20 @@ pub fn import(
     output: Option<&str>,
 ) -> Result<String, CliError> {
     let path = Path::new(file);
-    let is_c3d = path
+    let ext = path
         .extension()
         .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("c3d"));
+        .map(str::to_ascii_lowercase);
     let mut s = String::new();
-    if is_c3d {
-        let m = load_c3d(path)?;
+    if let Some(kind @ ("c3d" | "trc")) = ext.as_deref() {
+        let m = if kind == "c3d" {
+            load_c3d(path)?
+        } else {
+            load_trc(path)?
+        };
         let seen = m.visible_counts();
         let n = m.positions.len();
-        let _ = writeln!(s, "C3D markers: {file}");
+        let _ = writeln!(s, "{} markers: {file}", kind.to_ascii_uppercase());
         let _ = writeln!(
             s,
             "frames:  {n} at {} Hz from frame {} ({:.6} s)",
@@ -266,7 +291,7 @@ pub fn import(
         let _ = writeln!(s, "units:   {} (written in m)", m.units);
         let _ = writeln!(s, "markers: {}", m.labels.len());
         for (l, c) in m.labels.iter().zip(&seen) {
-            let _ = writeln!(s, "  {l:<16} seen in {c} of {n} frames");
+            let _ = writeln!(s, "  {:<16} seen in {c} of {n} frames", printable(l));
         }
         if let Some(o) = output {
             let lower = o.to_ascii_lowercase();

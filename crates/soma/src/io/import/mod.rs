@@ -7,9 +7,10 @@
 //! | `bvh.rs` | Biovision Hierarchy `.bvh`: skeleton and motion, any channel order |
 //! | `skeleton.rs` | the mapping of a BVH skeleton onto soma's 17 bodies, the CMU default |
 //! | `c3d.rs` | C3D marker trajectories (points only) |
+//! | `trc.rs` | TRC marker trajectories (OpenSim / Motion Analysis, as soma writes them) |
 //!
-//! Every importer returns a [`crate::motion::Motion`] for a given model (or, for C3D, the
-//! markers), or an [`ImportError`] that names the file and the 1-based line.
+//! Every importer returns a [`crate::motion::Motion`] for a given model (or, for C3D and TRC,
+//! the markers), or an [`ImportError`] that names the file and the 1-based line.
 
 #![allow(non_snake_case)]
 
@@ -18,6 +19,7 @@ pub mod c3d;
 pub mod mapping;
 pub mod skeleton;
 pub mod storage;
+pub mod trc;
 
 use crate::model::Model;
 use crate::motion::Motion;
@@ -108,15 +110,61 @@ pub(crate) fn read_text(path: &Path) -> Result<String, ImportError> {
     let shown = path.display().to_string();
     let bytes =
         std::fs::read(path).map_err(|e| ImportError::file(&shown, format!("cannot read: {e}")))?;
+    utf8_text(bytes, &shown)
+}
+
+/// The bytes of a file named `shown` as text: an error at the line of the first byte that is
+/// not UTF-8.
+pub(crate) fn utf8_text(bytes: Vec<u8>, shown: &str) -> Result<String, ImportError> {
     String::from_utf8(bytes).map_err(|e| {
         let at = e.utf8_error().valid_up_to();
         let text = String::from_utf8_lossy(&e.as_bytes()[..at]).into_owned();
         ImportError::at(
-            &shown,
+            shown,
             crate::model::file::line_of(&text, at),
             "not UTF-8 text",
         )
     })
+}
+
+thread_local! {
+    /// Set while [`catch_quietly`] runs its closure on this thread.
+    static QUIET: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Run `f`, catching a panic in it as `Err`, with the panic message (and backtrace, under
+/// `RUST_BACKTRACE`) suppressed: for third-party parsers (`c3dio`) that panic on malformed
+/// input. The panic hook is process-global, so it is replaced once by one that stays silent
+/// while this thread is inside `catch_quietly` and otherwise calls the hook it replaced:
+/// panics elsewhere, on any thread, are reported as before.
+pub(crate) fn catch_quietly<R>(
+    f: impl FnOnce() -> R + std::panic::UnwindSafe,
+) -> std::thread::Result<R> {
+    static HOOK: std::sync::Once = std::sync::Once::new();
+    HOOK.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !QUIET.with(std::cell::Cell::get) {
+                previous(info)
+            }
+        }));
+    });
+    let was = QUIET.with(|q| q.replace(true));
+    let r = std::panic::catch_unwind(f);
+    QUIET.with(|q| q.set(was));
+    r
+}
+
+/// `Some("C3D")` or `Some("TRC")` for a marker file's name (any case), else `None`.
+fn marker_file(path: &Path) -> Option<&'static str> {
+    let ext = path.extension()?.to_str()?;
+    if ext.eq_ignore_ascii_case("c3d") {
+        Some("C3D")
+    } else if ext.eq_ignore_ascii_case("trc") {
+        Some("TRC")
+    } else {
+        None
+    }
 }
 
 /// Import a motion file (`.mot`, `.sto` or `.bvh`) for `model`, with `options`.
@@ -128,14 +176,13 @@ pub fn load_motion(
     let shown = path.display().to_string();
     let format = match options.format.or_else(|| MotionFormat::from_path(path)) {
         Some(f) => f,
-        None if path
-            .extension()
-            .and_then(|e| e.to_str())
-            .is_some_and(|e| e.eq_ignore_ascii_case("c3d")) =>
-        {
+        None if marker_file(path).is_some() => {
             return Err(ImportError::file(
                 &shown,
-                "a C3D file holds marker trajectories, not a motion of the model (segment frames from markers are not available): read the markers with `soma import`",
+                format!(
+                    "a {} file holds marker trajectories, not a motion of the model (segment frames from markers are not available): read the markers with `soma import`",
+                    marker_file(path).unwrap_or_default()
+                ),
             ))
         }
         None => {

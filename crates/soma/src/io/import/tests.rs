@@ -248,6 +248,40 @@ fn storage_faults_name_the_line() {
 }
 
 #[test]
+fn storage_range_nan_is_an_error() {
+    for range in ["range 0 NaN", "range inf 1", "range 0 x"] {
+        let text = format!("x.mot\ndatacolumns 2\n{range}\nendheader\ntime\ta\n0\t1\n");
+        let (l, msg) = err_line(parse_storage(&text, "f.mot"));
+        assert_eq!(l, Some(3), "{range}: {msg}");
+        assert!(msg.contains("two finite numbers"), "{msg}");
+    }
+}
+
+#[test]
+fn storage_60000_columns_read_in_linear_time() {
+    // The duplicate-label check was a scan of all labels per label (quadratic).
+    let n = 60_000;
+    let labels: Vec<String> = (0..n).map(|i| format!("c{i}")).collect();
+    let text = format!(
+        "version=1\nendheader\ntime\t{}\n0\t{}\n",
+        labels.join("\t"),
+        vec!["1"; n].join("\t")
+    );
+    let start = std::time::Instant::now();
+    let t = parse_storage(&text, "wide.mot").unwrap();
+    let took = start.elapsed().as_secs_f64();
+    assert_eq!(t.labels.len(), n + 1);
+    assert!(took < 1.0, "{took} s for {n} columns");
+    let dup = text.replacen("\tc59999\n", "\tc17\n", 1);
+    let (l, msg) = err_line(parse_storage(&dup, "wide.mot"));
+    assert_eq!(l, Some(3));
+    assert!(
+        msg.contains("the column label `c17` appears twice"),
+        "{msg}"
+    );
+}
+
+#[test]
 fn mapping_faults_name_the_line() {
     let m = model();
     let table = parse_storage("endheader\ntime\ttilt\tknee\n0\t1\t2\n", "f.mot").unwrap();
@@ -729,6 +763,107 @@ fn bvh_faults_name_the_line() {
     }
 }
 
+/// A one-joint BVH with `frames_line` as its `Frames:` line and two frames of data.
+fn small_bvh(frames_line: &str, frame_time: &str) -> String {
+    format!("HIERARCHY\nROOT Hips\n{{\n  OFFSET 0 0 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n  End Site\n  {{\n    OFFSET 0 5 0\n  }}\n}}\nMOTION\n{frames_line}\nFrame Time: {frame_time}\n1 2 3\n4 5 6\n")
+}
+
+/// A chain of `depth` joints, each the child of the one before, one channel each.
+fn deep_bvh(depth: usize) -> String {
+    let mut s = String::from("HIERARCHY\nROOT J0\n{\nOFFSET 0 0 0\nCHANNELS 1 Zrotation\n");
+    for i in 1..depth {
+        s.push_str(&format!(
+            "JOINT J{i}\n{{\nOFFSET 0 1 0\nCHANNELS 1 Zrotation\n"
+        ));
+    }
+    s.push_str(&"}\n".repeat(depth));
+    s.push_str(&format!(
+        "MOTION\nFrames: 1\nFrame Time: 0.01\n{}\n",
+        "0 ".repeat(depth)
+    ));
+    s
+}
+
+#[test]
+fn bvh_frames_count_overflow_is_an_error() {
+    let e = parse_bvh(&small_bvh("Frames: 18446744073709551615", "0.01"), "f.bvh").unwrap_err();
+    assert_eq!(e.line, Some(15), "{e}");
+    assert!(
+        e.message
+            .contains("2 frames, but `Frames: 18446744073709551615`"),
+        "{e}"
+    );
+    // One past usize::MAX is not a count.
+    let e = parse_bvh(&small_bvh("Frames: 18446744073709551616", "0.01"), "f.bvh").unwrap_err();
+    assert_eq!(e.line, Some(12), "{e}");
+    assert!(e.message.contains("is not a count"), "{e}");
+}
+
+#[test]
+fn bvh_frames_count_four_billion_is_an_error() {
+    let start = std::time::Instant::now();
+    let e = parse_bvh(&small_bvh("Frames: 4000000000", "0.01"), "f.bvh").unwrap_err();
+    assert!(e.message.contains("says more (truncated file?)"), "{e}");
+    assert!(start.elapsed().as_secs_f64() < 1.0, "{:?}", start.elapsed());
+    // The count is still honoured when it is right.
+    assert_eq!(
+        parse_bvh(&small_bvh("Frames: 2", "0.01"), "f.bvh")
+            .unwrap()
+            .frames
+            .len(),
+        2
+    );
+}
+
+#[test]
+fn bvh_30000_joints_deep_is_an_error() {
+    let e = parse_bvh(&deep_bvh(30_000), "deep.bvh").unwrap_err();
+    // Line of the JOINT keyword that would be joint MAX_BVH_DEPTH + 1: 5 header lines, then
+    // 4 lines per joint.
+    assert_eq!(e.line, Some(6 + 4 * (bvh::MAX_BVH_DEPTH - 1)), "{e}");
+    assert!(e.message.contains("nested more than 256 deep"), "{e}");
+    // At the limit it reads, and so does the root-to-leaf walk over it.
+    let b = parse_bvh(&deep_bvh(bvh::MAX_BVH_DEPTH), "deep.bvh").unwrap();
+    assert_eq!(b.joints.len(), bvh::MAX_BVH_DEPTH);
+    let g = b.globals(0);
+    assert!((g[bvh::MAX_BVH_DEPTH - 1].1.y - 255.0).abs() < 1e-12);
+}
+
+#[test]
+fn bvh_30000_sibling_joints_read_in_linear_time() {
+    // The duplicate-name check was a scan of all joints per joint (quadratic).
+    let n = 30_000;
+    let mut s = String::from("HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 1 Zrotation\n");
+    for i in 0..n {
+        s.push_str(&format!("JOINT J{i}\n{{\nOFFSET 0 1 0\nCHANNELS 0\n}}\n"));
+    }
+    s.push_str("}\nMOTION\nFrames: 1\nFrame Time: 0.01\n30\n");
+    let start = std::time::Instant::now();
+    let b = parse_bvh(&s, "wide.bvh").unwrap();
+    let took = start.elapsed().as_secs_f64();
+    assert_eq!(b.joints.len(), n + 1);
+    assert_eq!(b.joints[n].parent, Some(0));
+    let dup = s.replace("JOINT J29999", "JOINT J7");
+    let e = parse_bvh(&dup, "wide.bvh").unwrap_err();
+    assert!(e.message.contains("joint `J7` is defined twice"), "{e}");
+    assert!(took < 2.0, "{took} s for {n} joints");
+}
+
+#[test]
+fn bvh_frame_time_overflow_is_an_error() {
+    // Two frames end at 1e308 s: still a number.
+    assert!(parse_bvh(&small_bvh("Frames: 2", "1e308"), "f.bvh").is_ok());
+    let mut frames = small_bvh("Frames: 3", "1e308");
+    frames.push_str("7 8 9\n");
+    let e = parse_bvh(&frames, "f.bvh").unwrap_err();
+    assert_eq!(e.line, Some(13), "{e}");
+    assert!(
+        e.message
+            .contains("Frame Time: 1e308 s over 3 frames ends past"),
+        "{e}"
+    );
+}
+
 #[test]
 fn load_motion_picks_the_format_and_reports_files() {
     let m = model();
@@ -797,4 +932,372 @@ fn c3d_sample_file_reads() {
         }
     }
     assert!(c3d::parse_c3d(b"not a c3d file at all", "x.c3d").is_err());
+}
+
+/// `PC_INT` with `patch` applied at byte offsets.
+fn pc_int_with(patch: &[(usize, &[u8])]) -> Vec<u8> {
+    let mut b = PC_INT.to_vec();
+    for (at, bytes) in patch {
+        b[*at..*at + bytes.len()].copy_from_slice(bytes);
+    }
+    b
+}
+
+/// The error message of reading `bytes` as a C3D file.
+fn c3d_error(bytes: &[u8]) -> String {
+    let e = c3d::parse_c3d(bytes, "h.c3d").unwrap_err();
+    assert_eq!((e.file.as_str(), e.line), ("h.c3d", None), "{e}");
+    e.message
+}
+
+#[test]
+fn c3d_parameter_block_0_is_an_error() {
+    let m = c3d_error(&pc_int_with(&[(0, &[0])]));
+    assert!(
+        m.contains("starts at block 0; it must be block 2 or later"),
+        "{m}"
+    );
+    let m = c3d_error(&pc_int_with(&[(0, &[1])]));
+    assert!(m.contains("starts at block 1;"), "{m}");
+    let m = c3d_error(&pc_int_with(&[(0, &[200])]));
+    assert!(
+        m.contains("(block 200) starts past the end of the file"),
+        "{m}"
+    );
+}
+
+#[test]
+fn c3d_data_block_0_is_an_error() {
+    // Header word 9 (bytes 17-18): the data start block; the parameter section is blocks 2
+    // to 12 in this file.
+    for d in [0u16, 1, 2, 12] {
+        let m = c3d_error(&pc_int_with(&[(16, &d.to_le_bytes())]));
+        assert!(
+            m.contains(&format!(
+                "starts at block {d}, before the end of the parameter section (blocks 2 to 12)"
+            )),
+            "{d}: {m}"
+        );
+    }
+    let m = c3d_error(&pc_int_with(&[(16, &u16::MAX.to_le_bytes())]));
+    assert!(m.contains("(block 65535) starts past the end"), "{m}");
+}
+
+#[test]
+fn c3d_header_frames_beyond_the_data_are_an_error() {
+    // 65535 markers in 65535 frames: the parser would size a 100 GB table from the header.
+    let start = std::time::Instant::now();
+    let m = c3d_error(&pc_int_with(&[
+        (2, &u16::MAX.to_le_bytes()),
+        (6, &1u16.to_le_bytes()),
+        (8, &u16::MAX.to_le_bytes()),
+    ]));
+    assert!(
+        m.contains("frames 1 to 65535 (65535 frames of 524408 bytes), but the data section holds 37376 bytes"),
+        "{m}"
+    );
+    assert!(start.elapsed().as_secs_f64() < 1.0);
+    let m = c3d_error(&pc_int_with(&[(6, &90u16.to_le_bytes())]));
+    assert!(
+        m.contains("the last frame 89 is before the first 90"),
+        "{m}"
+    );
+    let m = c3d_error(&pc_int_with(&[(2, &[0, 0]), (4, &[0, 0])]));
+    assert!(
+        m.contains("0 markers and 0 analog samples per frame"),
+        "{m}"
+    );
+    let m = c3d_error(&pc_int_with(&[(1, &[0x51])]));
+    assert!(m.contains("not the C3D key 0x50"), "{m}");
+    let m = c3d_error(&PC_INT[..511]);
+    assert!(
+        m.contains("511 bytes: shorter than the 512-byte C3D header"),
+        "{m}"
+    );
+}
+
+#[test]
+fn c3d_analog_counts_that_disagree_are_an_error() {
+    // No analog samples per frame in the header, but ANALOG:USED 16 channels of 4 samples:
+    // the parser would size its analog table from the parameters and then index past the
+    // frame.
+    let m = c3d_error(&pc_int_with(&[(4, &[0, 0])]));
+    assert!(
+        m.contains("the header's 0 analog samples per frame are not ANALOG:USED 16 times the 4 samples per channel"),
+        "{m}"
+    );
+    let m = c3d_error(&pc_int_with(&[(18, &u16::MAX.to_le_bytes())]));
+    assert!(m.contains("not ANALOG:USED 16 times the 65535"), "{m}");
+}
+
+#[test]
+fn c3d_point_frames_of_1e30_is_an_error() {
+    // POINT:FRAMES (its type at byte 5055, its data at 5057, 1-based) made a REAL 1e30.
+    let mut patch: Vec<(usize, &[u8])> = vec![(5054, &[4])];
+    let v = 1e30f32.to_le_bytes();
+    patch.push((5056, &v));
+    let m = c3d_error(&pc_int_with(&patch));
+    assert!(m.contains("POINT:FRAMES 1e30 is not a frame count"), "{m}");
+}
+
+/// `PC_INT` with a TRIAL group and its ACTUAL_START_FIELD / ACTUAL_END_FIELD (low word, high
+/// word) appended to the parameter section, where its last record ends (byte 5749).
+fn trial(start: [i16; 2], end: [i16; 2]) -> Vec<u8> {
+    let mut rec: Vec<u8> = vec![5, (-6i8) as u8];
+    rec.extend(b"TRIAL");
+    rec.extend([3, 0, 0]);
+    for (name, v) in [("ACTUAL_START_FIELD", start), ("ACTUAL_END_FIELD", end)] {
+        rec.extend([name.len() as u8, 6]);
+        rec.extend(name.as_bytes());
+        rec.extend([10, 0, 2, 1, 2]);
+        rec.extend(v[0].to_le_bytes());
+        rec.extend(v[1].to_le_bytes());
+        rec.push(0);
+    }
+    pc_int_with(&[(5748, &rec)])
+}
+
+#[test]
+fn c3d_actual_end_field_before_start_is_an_error() {
+    let m = c3d_error(&trial([100, 0], [5, 0]));
+    assert!(
+        m.contains("TRIAL:ACTUAL_END_FIELD 5 is before TRIAL:ACTUAL_START_FIELD 100"),
+        "{m}"
+    );
+    // In order, the file reads (its 89 frames).
+    let mk = c3d::parse_c3d(&trial([1, 0], [89, 0]), "t.c3d").unwrap();
+    assert_eq!(mk.positions.len(), 89);
+}
+
+#[test]
+fn c3d_parser_panic_is_an_error_without_panic_text() {
+    // ACTUAL_END_FIELD's high word 2: the parser multiplies it by 65535 in 16 bits, which
+    // overflows (a panic where overflow checks are on, as in test builds; a wrapped 65534
+    // frames, cut to the data, where they are off).
+    let r = c3d::parse_c3d(&trial([1, 0], [0, 2]), "p.c3d");
+    if cfg!(debug_assertions) {
+        let e = r.unwrap_err();
+        assert!(e.message.contains("the C3D reader failed on it"), "{e}");
+    } else {
+        assert_eq!(r.unwrap().positions.len(), 89);
+    }
+}
+
+#[test]
+fn c3d_single_byte_corruptions_are_errors_or_reads() {
+    // Every byte of the header and the parameter section set to 0x00, 0x80 and 0xff in turn:
+    // each is read or refused, none takes the process down, none takes long.
+    let start = std::time::Instant::now();
+    let mut refused = 0;
+    for (at, &was) in PC_INT[..512 * 12].iter().enumerate() {
+        for v in [0x00u8, 0x80, 0xff] {
+            if was == v {
+                continue;
+            }
+            if c3d::parse_c3d(&pc_int_with(&[(at, &[v])]), "c.c3d").is_err() {
+                refused += 1;
+            }
+        }
+    }
+    assert!(refused > 0);
+    let took = start.elapsed().as_secs_f64();
+    assert!(took < 30.0, "{took} s");
+}
+
+#[test]
+fn c3d_parameter_record_pointing_back_is_an_error() {
+    // The FPLOC group record (byte 3307) given a name length of -128 steps back 128 bytes, to
+    // an offset of 126 that leads to itself: the parser (built without overflow checks) would
+    // walk this loop forever, adding a group each time round.
+    let m = c3d_error(&pc_int_with(&[
+        (3306, &[0x80]),
+        (3180, &126u16.to_le_bytes()),
+    ]));
+    assert!(
+        m.contains("the parameter record at byte 3307 points back to itself or before it"),
+        "{m}"
+    );
+}
+
+/// `PC_INT` with its first POINT:LABELS (4 characters each, from byte 5261) replaced.
+fn pc_int_labelled(labels: &[&[u8; 4]]) -> Vec<u8> {
+    let mut b = PC_INT.to_vec();
+    for (i, l) in labels.iter().enumerate() {
+        b[5260 + 4 * i..5264 + 4 * i].copy_from_slice(*l);
+    }
+    b
+}
+
+/// The fields of one CSV record (RFC 4180: quoted fields, doubled quotes; no newline in a
+/// field here).
+fn csv_record(line: &str) -> Vec<String> {
+    let (mut fields, mut f, mut quoted, mut chars) =
+        (Vec::new(), String::new(), false, line.chars().peekable());
+    while let Some(c) = chars.next() {
+        match (c, quoted) {
+            ('"', false) if f.is_empty() => quoted = true,
+            ('"', true) if chars.peek() == Some(&'"') => {
+                f.push('"');
+                chars.next();
+            }
+            ('"', true) => quoted = false,
+            (',', false) => fields.push(std::mem::take(&mut f)),
+            _ => f.push(c),
+        }
+    }
+    fields.push(f);
+    fields
+}
+
+#[test]
+fn c3d_labels_with_comma_quote_or_tab_keep_the_csv_and_trc_columns() {
+    let b = pc_int_labelled(&[b"a,\"b", b"t\tab", b"q\"\"q"]);
+    let mk = c3d::parse_c3d(&b, "l.c3d").unwrap();
+    assert_eq!(&mk.labels[..3], ["a,\"b", "t\tab", "q\"\"q"]);
+    let csv = mk.to_csv();
+    let header = csv_record(csv.lines().next().unwrap());
+    assert_eq!(header.len(), 2 + 3 * 36);
+    assert_eq!(header[2..5], ["a,\"b.x_m", "a,\"b.y_m", "a,\"b.z_m"]);
+    assert_eq!(header[5], "t\tab.x_m");
+    assert_eq!(header[8], "q\"\"q.x_m");
+    assert!(csv.starts_with("frame,time_s,\"a,\"\"b.x_m\","), "{csv}");
+    for l in csv.lines().skip(1) {
+        assert_eq!(l.split(',').count(), 2 + 3 * 36);
+    }
+    let trc = mk.to_trc("l\t.trc");
+    let lines: Vec<&str> = trc.lines().collect();
+    assert_eq!(lines[0], "PathFileType\t4\t(X/Y/Z)\tl_.trc");
+    let names: Vec<&str> = lines[3].split('\t').collect();
+    // Frame#, Time, then each marker name and two empty fields.
+    assert_eq!(names.len(), 2 + 3 * 36);
+    assert_eq!(names[2..6], ["a,\"b", "", "", "t_ab"]);
+    for l in &lines[6..] {
+        assert_eq!(l.split('\t').count(), 2 + 3 * 36);
+    }
+}
+
+#[test]
+fn c3d_label_formula_is_neutralized_in_csv() {
+    let b = pc_int_labelled(&[b"=c|x", b"+SUM", b"-2+3", b"@A1 "]);
+    let mk = c3d::parse_c3d(&b, "f.c3d").unwrap();
+    let csv = mk.to_csv();
+    let header = csv_record(csv.lines().next().unwrap());
+    assert_eq!(header[2], "'=c|x.x_m");
+    assert_eq!(header[5], "'+SUM.x_m");
+    assert_eq!(header[8], "'-2+3.x_m");
+    assert_eq!(header[11], "'@A1.x_m");
+    // Numbers, negative ones too, are left alone.
+    assert!(csv.lines().skip(1).any(|l| l.contains(",-")));
+}
+
+// ------------------------------------------------------------------------------------------
+// TRC
+// ------------------------------------------------------------------------------------------
+
+#[test]
+fn trc_written_by_soma_reads_back() {
+    let mk = c3d::parse_c3d(PC_INT, "pc_int.c3d").unwrap();
+    let text = mk.to_trc("pc_int.trc");
+    let back = trc::parse_trc(&text, "pc_int.trc").unwrap();
+    assert_eq!(back.labels, mk.labels);
+    assert_eq!(back.rate_hz, mk.rate_hz);
+    assert_eq!(back.first_frame, mk.first_frame);
+    assert_eq!(back.units, "m");
+    assert_eq!(back.positions.len(), mk.positions.len());
+    assert_eq!(back.visible_counts(), mk.visible_counts());
+    let mut worst = 0.0f64;
+    for (a, b) in mk.positions.iter().zip(&back.positions) {
+        for (p, q) in a.iter().zip(b) {
+            match (p, q) {
+                (Some(p), Some(q)) => worst = worst.max((p - q).amax()),
+                (None, None) => {}
+                _ => panic!("missing differs"),
+            }
+        }
+    }
+    // Written with 6 decimals in metres.
+    assert!(worst <= 5e-7, "{worst} m");
+    // And it writes the same again.
+    assert_eq!(back.to_trc("pc_int.trc"), text);
+    // From bytes, as a fuzzer calls it; CRLF line ends read the same.
+    let crlf = text.replace('\n', "\r\n");
+    assert_eq!(
+        trc::parse_trc_bytes(crlf.as_bytes(), "pc_int.trc").unwrap(),
+        back
+    );
+    let e = trc::parse_trc_bytes(b"PathFileType\t4\n\xff\n", "b.trc").unwrap_err();
+    assert_eq!(e.line, Some(2), "{e}");
+}
+
+#[test]
+fn trc_faults_name_the_line() {
+    let ok = "PathFileType\t4\t(X/Y/Z)\tt.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\n100\t100\t2\t2\tmm\nFrame#\tTime\tA\t\t\tB\t\t\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n\n1\t0.00\t1\t2\t3\t4\t5\t6\n2\t0.01\t1\t2\t3\n";
+    let t = trc::parse_trc(ok, "t.trc").unwrap();
+    assert_eq!(t.labels, ["A", "B"]);
+    assert_eq!(t.positions[0][1], Some(Vector3::new(4e-3, 5e-3, 6e-3)));
+    // Trailing missing markers may be left out.
+    assert_eq!(t.positions[1][1], None);
+    let cases: Vec<(String, usize, &str)> = vec![
+        (
+            ok.replace("PathFileType", "Path"),
+            1,
+            "starts with `PathFileType`",
+        ),
+        (ok.replace("DataRate\t", "Rate\t"), 2, "no `DataRate`"),
+        (ok.replace("100\t100", "0\t100"), 3, "DataRate `0`"),
+        (ok.replace("100\t100", "NaN\t100"), 3, "DataRate `NaN`"),
+        (
+            ok.replace("\t2\t2\tmm", "\t2\t-2\tmm"),
+            3,
+            "NumMarkers `-2`",
+        ),
+        (
+            ok.replace("\t2\t2\tmm", "\t18446744073709551615\t2\tmm"),
+            8,
+            "2 frames, but NumFrames (line 3) says 18446744073709551615 (truncated",
+        ),
+        (ok.replace("\t2\t2\tmm", "\t1\t2\tmm"), 8, "says 1"),
+        (ok.replace("\tmm\n", "\tfeet\n"), 3, "Units `feet`"),
+        (
+            ok.replace("\t2\tmm", "\t3\tmm"),
+            4,
+            "2 marker names, but NumMarkers",
+        ),
+        (ok.replace("\tZ2\n", "\n"), 5, "5 component names"),
+        (ok.replace("Frame#", "Frame"), 4, "not `Frame#`"),
+        (ok.replace("4\t5\t6\n", "4\t5\t6\t7\n"), 7, "9 fields"),
+        (
+            ok.replace("\t4\t5\t6", "\t4\tnan\t6"),
+            7,
+            "marker B, Y: `nan`",
+        ),
+        (
+            ok.replace("\t4\t5\t6", "\t4\t\t6"),
+            7,
+            "all of X, Y, Z or none",
+        ),
+        (
+            ok.replace("2\t0.01", "2\t0.00"),
+            8,
+            "not after the previous row",
+        ),
+        (ok.replace("2\t0.01", "x\t0.01"), 8, "Frame# `x`"),
+        (ok.replace("2\t0.01", "2\tinf"), 8, "Time `inf`"),
+        (
+            ok[..ok.find("Frame#").unwrap()].to_string(),
+            3,
+            "the file ends where the marker names",
+        ),
+        (
+            ok.replace("\t2\t2\tmm", "\t0\t2\tmm")
+                .replace("1\t0.00\t1\t2\t3\t4\t5\t6\n2\t0.01\t1\t2\t3\n", ""),
+            6,
+            "no frames",
+        ),
+    ];
+    for (text, line, what) in cases {
+        let e = trc::parse_trc(&text, "t.trc").unwrap_err();
+        assert_eq!(e.line, Some(line), "{what}: {e}");
+        assert!(e.message.contains(what), "expected `{what}` in `{e}`");
+    }
 }
