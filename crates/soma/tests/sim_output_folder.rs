@@ -123,6 +123,7 @@ fn synthetic(n: usize, i: usize) -> Owned {
             potential,
             elastic: 0.0,
             total: kinetic + potential + 1e-9 * t,
+            ..Default::default()
         },
         com,
         p: Vector3::new(m * 0.1, -m * 0.02, m * vz),

@@ -42,7 +42,7 @@ pub use passive::{
     add_passive_moments, add_passive_moments_and_damping, add_passive_moments_and_jacobians,
     rotation_vector, AngleLimits, JointProperties,
 };
-pub(crate) use passive::{passive, LimitArcs};
+pub(crate) use passive::{passive, LimitArcs, PassiveEnergy};
 pub use rnea::inverse_dynamics;
 pub use workspace::{MassMatrix, Workspace};
 

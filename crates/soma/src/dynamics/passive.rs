@@ -10,11 +10,17 @@
 //! - Viscous damping: M = -c ω̂, ω̂ the relative angular velocity (Bj components).
 //! - Smooth (regularized Coulomb) friction: M = -μ tanh(|ω̂| / ω_s) ω̂ / |ω̂|.
 //! - Range-of-motion limits per angle θi ∈ [lo_i, hi_i] (Bryant angles, or another body-fixed
-//!   sequence of the same three axes, [`AngleLimits`]): beyond a limit, a stiff one-sided
-//!   resistive generalized force Q_i = -k_lim (θi - limit) - c_lim θ̇i (never pulling toward
-//!   the limit), applied as a moment about the axis of that angle's rotation: the i-th column
-//!   w_i of W (for Bryant angles W(α, β) of Huston (11.7)), M = Σ Q_i w_i. θ̇ = W⁻¹ ω̂ (zero
-//!   damping within 1e-6 of the sequence's singularity, where W cannot be inverted).
+//!   sequence of the same three axes, [`AngleLimits`]): beyond a limit, by e_i = |θi - limit|,
+//!   a stiff one-sided resistive generalized force Q_i = -k_lim (θi - limit) - c_lim s(e_i) θ̇i
+//!   (never pulling toward the limit), with θ̇ = W⁻¹ ω̂ (W(α, β) of Huston (11.7) for Bryant
+//!   angles: ω̂ = W θ̇). The damping grows in with the penetration, s(e) = 3 x² - 2 x³ for
+//!   x = e / [`LIMIT_DAMPING_DEPTH`] < 1 and 1 beyond (as Hunt-Crossley's contact damping grows
+//!   with the depth), so that the force is continuous in the state where a limit engages.
+//!   The moment is the one whose power is Q · θ̇ for every motion: M · ω̂ = M · W θ̇ = Q · θ̇,
+//!   so Wᵀ M = Q and M = W⁻ᵀ Q = Σ Q_i (W⁻¹)_iᵀ (the rows of W⁻¹). The spring part is then
+//!   exactly conservative, with potential ½ k_lim e_i² (M = Σ Q_i w_i, with the columns of W,
+//!   would put WᵀW Q on the angles and add or take energy at each bounce). Within 1e-6 of the
+//!   sequence's singularity, where W cannot be inverted, the limits apply nothing.
 
 use crate::kinematics::Configuration;
 use crate::model::Model;
@@ -22,6 +28,35 @@ use crate::rotation::{
     axes_and_sign, tait_bryan_angles_unchecked, Sequence, SINGULARITY_TOLERANCE,
 };
 use nalgebra::{Matrix3, Vector3};
+
+/// The penetration past a range-of-motion limit over which its damping grows in from zero to
+/// `damping`, rad (1°): c_lim s(e / LIMIT_DAMPING_DEPTH), s the smoothstep 3 x² - 2 x³ (1 for
+/// x ≥ 1). The limit's force is then continuous (and its first derivative too) where it
+/// engages, instead of jumping by c_lim θ̇.
+pub const LIMIT_DAMPING_DEPTH: f64 = std::f64::consts::PI / 180.0;
+
+/// The fraction of a limit's damping that acts at penetration `e` ≥ 0, rad: the smoothstep
+/// s(x) = 3 x² - 2 x³ of x = e / [`LIMIT_DAMPING_DEPTH`], 1 for x ≥ 1.
+fn limit_damping_ramp(e: f64) -> f64 {
+    let x = e / LIMIT_DAMPING_DEPTH;
+    if x >= 1.0 {
+        1.0
+    } else {
+        x * x * (3.0 - 2.0 * x)
+    }
+}
+
+/// What [`passive`] returns besides the moments: the energies stored and the power dissipated.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct PassiveEnergy {
+    /// Potential energy of the joint springs, J.
+    pub spring: f64,
+    /// Potential energy of the range-of-motion limits, Σ ½ k_lim e², J.
+    pub limit: f64,
+    /// Power dissipated by the joints' damping, friction and the limits' damping, W (≥ 0):
+    /// minus the power of the passive moments minus the rate of the energies stored.
+    pub dissipation: f64,
+}
 
 /// A range-of-motion limit on the three angles of a joint: α, β, γ the rotations about Bj's
 /// X, Y and Z axes, taken in the order `sequence` (body-fixed; Huston's Bryant angles are
@@ -129,14 +164,15 @@ pub fn add_passive_moments(
     props: &[Option<JointProperties>],
     tau: &mut [f64],
 ) -> f64 {
-    passive(model, cfg, y, props, None, tau, None, None)
+    passive(model, cfg, y, props, None, tau, None, None).spring
 }
 
 /// [`add_passive_moments`], and also each joint's damping matrix C_k = -∂τ_k/∂ŷ_k (3x3, in the
 /// lower body's frame, N m s/rad) into `damping[k-1]` (zero for joints without properties):
 /// the viscous damping c I; the friction's μ (ψ (I - t tᵀ) + φ' t tᵀ) with t = ω̂/|ω̂|,
 /// φ(s) = tanh(s/ω_s), ψ = φ/s (μ/ω_s I at rest); and for each active range-of-motion limit
-/// on angle i, c_lim w_i (W⁻¹)_i (the row i of W⁻¹, from θ̇ = W⁻¹ ω̂). The springs' stiffness
+/// on angle i, c_lim s(e_i) rᵢ rᵢᵀ with rᵢ = (W⁻¹)_iᵀ (the row i of W⁻¹, from θ̇ = W⁻¹ ω̂;
+/// symmetric positive semi-definite). The springs' stiffness
 /// is not included (it is a derivative in q, not ŷ). For linearly implicit integration.
 pub fn add_passive_moments_and_damping(
     model: &Model,
@@ -146,13 +182,14 @@ pub fn add_passive_moments_and_damping(
     tau: &mut [f64],
     damping: &mut [Matrix3<f64>],
 ) -> f64 {
-    passive(model, cfg, y, props, None, tau, Some(damping), None)
+    passive(model, cfg, y, props, None, tau, Some(damping), None).spring
 }
 
 /// [`add_passive_moments_and_damping`], and also each joint's stiffness K_k (3x3, Bj's frame,
 /// N m/rad) into `stiffness[k-1]`: the rate of the moments along a relative rotation of the
 /// joint is dτ_k/dt = -K_k ŷ_k (+ the damping terms). For each active range-of-motion limit on
-/// angle i, k_lim w_i (W⁻¹)_i, exact; for the spring, S_JN ((k + k3 |φ|²) I + 2 k3 φ φᵀ) S_JNᵀ,
+/// angle i, k_lim rᵢ rᵢᵀ with rᵢ = (W⁻¹)_iᵀ (the rates of rᵢ itself and of the damping's ramp
+/// are left out: exact at rest at the limit); for the spring, S_JN ((k + k3 |φ|²) I + 2 k3 φ φᵀ) S_JNᵀ,
 /// which takes φ̇ ≈ S_JNᵀ ŷ (exact at the neutral orientation, and symmetric positive
 /// definite). For linearly implicit integration of the stiffness (an approximate K keeps the
 /// integrator consistent: it changes only its stability).
@@ -175,6 +212,7 @@ pub fn add_passive_moments_and_jacobians(
         Some(damping),
         Some(stiffness),
     )
+    .spring
 }
 
 /// A margin for [`LimitArcs::within_each`]: it answers "within" only that far (in sines, or in
@@ -307,8 +345,9 @@ impl LimitArcs {
 }
 
 /// The angles of S_JK in the Tait-Bryan `sequence` (in its order; only those that `need`
-/// names, the others 0), W (its columns the axes of the three rotations in Bj's frame:
-/// ω̂ = W θ̇) and W⁻¹ (zero within 1e-6 of the singularity, where W cannot be inverted).
+/// names, the others 0) and W⁻¹ (zero within 1e-6 of the singularity, where W cannot be
+/// inverted), W the matrix whose columns are the axes of the three rotations in Bj's frame
+/// (ω̂ = W θ̇).
 ///
 /// With (i, j, k) the sequence's axes and e = +1 when they are a cyclic order of (X, Y, Z),
 /// -1 otherwise, the rotations' axes are e_i, R_i(θ1) e_j = c1 e_j + e s1 e_k and
@@ -316,11 +355,7 @@ impl LimitArcs {
 /// Huston's (11.7) for (α, β) = (e θ1, e θ2), and its sines and cosines are read off S's
 /// entries as the decomposition has them: e s1 = -S_jk / c2, c1 = S_kk / c2, e s2 = S_ik,
 /// c2 = hypot(S_ii, S_ij) (θ1 = 0 at the singularity).
-fn limit_angles(
-    sequence: Sequence,
-    s: &Matrix3<f64>,
-    need: [bool; 3],
-) -> ([f64; 3], Matrix3<f64>, Matrix3<f64>) {
+fn limit_angles(sequence: Sequence, s: &Matrix3<f64>, need: [bool; 3]) -> ([f64; 3], Matrix3<f64>) {
     let (theta, cb) = tait_bryan_angles_unchecked(sequence, s, need);
     let (i, j, k, _) = axes_and_sign(sequence);
     let ax = [i, j, k];
@@ -330,15 +365,9 @@ fn limit_angles(
     } else {
         (0.0, 1.0)
     };
-    // Huston (11.7), in (i, j, k) components.
-    let w = [[1.0, 0.0, sb], [0.0, ca, -sa * cb], [0.0, sa, ca * cb]];
-    let mut w_r = Matrix3::zeros();
+    // The inverse of Huston (11.7), W = [[1, 0, s2], [0, c1, -s1 c2], [0, s1, c1 c2]] in
+    // (i, j, k) components.
     let mut winv_r = Matrix3::zeros();
-    for r in 0..3 {
-        for c in 0..3 {
-            w_r[(ax[r], c)] = w[r][c];
-        }
-    }
     if cb > 1e-6 {
         // θ̇2 = c1 ω_j + e s1 ω_k, θ̇3 = (c1 ω_k - e s1 ω_j) / c2, θ̇1 = ω_i - e s2 θ̇3.
         let winv = [
@@ -352,7 +381,7 @@ fn limit_angles(
             }
         }
     }
-    (theta, w_r, winv_r)
+    (theta, winv_r)
 }
 
 /// The passive moments into `tau`, and C_k and K_k into `damping` and `stiffness` when given
@@ -360,7 +389,8 @@ fn limit_angles(
 /// `arcs[k-1]` (optional), made by [`LimitArcs::new`] from body k's limits, lets the angles
 /// well within their limits skip their arc tangents (and a joint whose angles all are, the
 /// decomposition).
-/// Returns the springs' potential energy, J. Allocates nothing.
+/// Returns the springs' and the limits' potential energies and the power dissipated
+/// ([`PassiveEnergy`]). Allocates nothing.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn passive(
     model: &Model,
@@ -371,7 +401,7 @@ pub(crate) fn passive(
     tau: &mut [f64],
     mut damping: Option<&mut [Matrix3<f64>]>,
     mut stiffness: Option<&mut [Matrix3<f64>]>,
-) -> f64 {
+) -> PassiveEnergy {
     // Zero for the joints without properties (the others are written below).
     let used = props.len().min(model.len());
     for m in [damping.as_deref_mut(), stiffness.as_deref_mut()]
@@ -384,7 +414,7 @@ pub(crate) fn passive(
             }
         }
     }
-    let mut potential = 0.0;
+    let mut energy = PassiveEnergy::default();
     for (i, p) in props.iter().enumerate().take(model.len()) {
         let Some(p) = p else { continue };
         let s_jk = cfg.S_JK[i];
@@ -402,7 +432,7 @@ pub(crate) fn passive(
             let k = p.stiffness + p.stiffness_cubic * a2;
             let n_phi = neutral.map_or(phi, |n| n * phi);
             m -= n_phi * k;
-            potential += 0.5 * p.stiffness * a2 + 0.25 * p.stiffness_cubic * a2 * a2;
+            energy.spring += 0.5 * p.stiffness * a2 + 0.25 * p.stiffness_cubic * a2 * a2;
             if stiffness.is_some() {
                 // S_JN ((k + k3 |φ|²) I + 2 k3 φ φᵀ) S_JNᵀ = (k + k3 |φ|²) I + 2 k3 (S_JN φ)(S_JN φ)ᵀ.
                 kmat = Matrix3::identity() * k;
@@ -412,6 +442,7 @@ pub(crate) fn passive(
             }
         }
         m -= w * p.damping;
+        energy.dissipation += p.damping * w.norm_squared();
         let mut c = Matrix3::identity() * p.damping;
         if p.friction != 0.0 {
             let speed = w.norm();
@@ -419,6 +450,7 @@ pub(crate) fn passive(
             let th = crate::fast_math::tanh(speed / ws);
             if speed > 0.0 {
                 m -= w / speed * (p.friction * th);
+                energy.dissipation += p.friction * th * speed;
             }
             if speed > 1e-9 * ws {
                 let t = w / speed;
@@ -437,27 +469,39 @@ pub(crate) fn passive(
             .map_or([true; 3], |a| a.within_each(&s_jk).map(|w| !w));
         if let Some(l) = p.limits.as_ref().filter(|_| need.contains(&true)) {
             // S_JK comes from a configuration, whose matrices are rotations.
-            let (theta, wm, winv) = limit_angles(l.sequence, &s_jk, need);
+            let (theta, winv) = limit_angles(l.sequence, &s_jk, need);
             if theta.iter().all(|t| t.is_finite()) {
                 let rates = winv * w;
                 let axes = l.sequence.axes();
                 for a in (0..3).filter(|&a| need[a]) {
-                    // The a-th angle of the sequence is the rotation about axis x.
+                    // The a-th angle of the sequence is the rotation about axis x; `bound` the
+                    // limit it is past, `over` = θ - bound (> 0 above, < 0 below).
                     let x = axes[a].index();
-                    let q = if theta[a] > l.upper[x] {
-                        (-l.stiffness * (theta[a] - l.upper[x]) - l.damping * rates[a]).min(0.0)
+                    let (bound, upper) = if theta[a] > l.upper[x] {
+                        (l.upper[x], true)
                     } else if theta[a] < l.lower[x] {
-                        (-l.stiffness * (theta[a] - l.lower[x]) - l.damping * rates[a]).max(0.0)
+                        (l.lower[x], false)
                     } else {
-                        0.0
+                        continue;
                     };
+                    let over = theta[a] - bound;
+                    let c_eff = l.damping * limit_damping_ramp(over.abs());
+                    let spring = -l.stiffness * over;
+                    let free = spring - c_eff * rates[a];
+                    let q = if upper { free.min(0.0) } else { free.max(0.0) };
+                    energy.limit += 0.5 * l.stiffness * over * over;
+                    // The power of Q on θ̇ is Q θ̇; that of the spring alone -dV/dt.
+                    energy.dissipation -= (q - spring) * rates[a];
                     if q != 0.0 {
-                        m += wm.column(a) * q;
-                        // Unclamped: the damping acts; -∂(w_a q)/∂ŷ = c_lim w_a (W⁻¹)_a,
-                        // and along a rotation -d(w_a q)/dt = k_lim w_a (W⁻¹)_a ŷ + ...
-                        let wa_winv = wm.column(a) * winv.row(a);
-                        c += wa_winv * l.damping;
-                        kmat += wa_winv * l.stiffness;
+                        // Huston (11.7): ω̂ = W θ̇; Wᵀ M = Q, so the row a of W⁻¹ carries Q_a.
+                        let row = winv.row(a).transpose();
+                        m += row * q;
+                        // Unclamped: the damping acts; -∂(row q)/∂ŷ = c_eff row rowᵀ, and
+                        // along a rotation -d(row q)/dt = k_lim row rowᵀ ŷ + ... (the terms
+                        // of the row's and c_eff's own rates are left out).
+                        let rr = row * row.transpose();
+                        c += rr * c_eff;
+                        kmat += rr * l.stiffness;
                     }
                 }
             }
@@ -472,7 +516,7 @@ pub(crate) fn passive(
             k[i] = kmat;
         }
     }
-    potential
+    energy
 }
 
 #[cfg(test)]

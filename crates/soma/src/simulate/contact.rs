@@ -81,6 +81,18 @@ pub struct GroundContact {
     pub stiffness: Matrix3<f64>,
 }
 
+/// The elastic part k δ^n of the normal force at penetration δ > 0, N (its potential is
+/// k δ^(n+1) / (n+1): [`spring_force`] times δ / (n+1)).
+pub(crate) fn spring_force(g: &Ground, depth: f64) -> f64 {
+    // δ^n; δ √δ for Hertz's n = 1.5 (pow costs ten times as much).
+    let power = if g.exponent == 1.5 {
+        depth * depth.sqrt()
+    } else {
+        depth.powf(g.exponent)
+    };
+    g.stiffness * power
+}
+
 /// [`ground_force`] and its derivatives at P, computed together.
 ///
 /// The damping C = -∂F/∂v_P (3x3, N s/m, in R): the normal damping ∂F_n/∂δ̇ = 3/2 c k δ^n on
@@ -104,13 +116,7 @@ pub fn ground_contact(g: &Ground, p: &Vector3<f64>, v: &Vector3<f64>) -> GroundC
         return out;
     }
     out.depth = depth;
-    // δ^n; δ √δ for Hertz's n = 1.5 (pow costs ten times as much).
-    let power = if g.exponent == 1.5 {
-        depth * depth.sqrt()
-    } else {
-        depth.powf(g.exponent)
-    };
-    let spring = g.stiffness * power;
+    let spring = spring_force(g, depth);
     let factor = 1.0 + 1.5 * g.damping * (-v.z);
     let fn_ = spring * factor;
     if fn_ <= 0.0 {

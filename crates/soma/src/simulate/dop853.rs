@@ -32,7 +32,7 @@ use super::integrate::{Attempt, Tolerances};
 
 /// Stages of one step (k₁..k₁₂); k₁₃ = F(t + h, x₁) comes after it, and k₁₄..k₁₆ for the
 /// dense output.
-const STAGES: usize = 12;
+pub(crate) const STAGES: usize = 12;
 /// All the stages: the step's 12, F at the end, and the dense output's 3.
 const EXTENDED: usize = 16;
 
@@ -164,7 +164,7 @@ const A: [&[(usize, f64)]; EXTENDED] = [
 ];
 
 /// Weights b_i of the 8th-order solution (Hairer's b1, b6..b12).
-const B: &[(usize, f64)] = &[
+pub(crate) const B: &[(usize, f64)] = &[
     (0, 5.42937341165687622380535766363e-2),
     (5, 4.45031289275240888144113950566e0),
     (6, 1.89151789931450038304281599044e0),

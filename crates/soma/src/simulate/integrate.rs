@@ -60,6 +60,18 @@ mod dp {
     ];
 }
 
+/// The weights b_j of the Dormand-Prince 5(4) solution on k_1..k_7 (k_7, at the step's end,
+/// has none).
+pub(crate) const DOPRI5_B: [f64; 7] = [
+    dp::A[6][0],
+    dp::A[6][1],
+    dp::A[6][2],
+    dp::A[6][3],
+    dp::A[6][4],
+    dp::A[6][5],
+    0.0,
+];
+
 /// Scratch space of the integrators, made once per system size.
 pub struct Stages {
     k: [Vec<f64>; 7],

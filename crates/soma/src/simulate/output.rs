@@ -64,7 +64,7 @@ pub const FILES: [(&str, &str); 13] = [
     ),
     (
         "energy.csv",
-        "kinetic, potential, elastic and total energy (J), relative drift of the total",
+        "kinetic, potential, elastic and total energy (J), relative drift of the total, energy in the contacts and the limits, work dissipated (J), relative energy balance",
     ),
     (
         "momentum.csv",
@@ -637,7 +637,9 @@ impl OutputFolder {
         let contacts = Stream::open(dir, "contacts.csv")?;
 
         let mut energy = Stream::open(dir, "energy.csv")?;
-        energy.write(b"time_s,kinetic_J,potential_J,elastic_J,total_J,drift_rel\n")?;
+        energy.write(
+            b"time_s,kinetic_J,potential_J,elastic_J,total_J,drift_rel,contact_J,limit_J,dissipated_J,balance_rel\n",
+        )?;
 
         let mut momentum = Stream::open(dir, "momentum.csv")?;
         momentum.write(
@@ -879,7 +881,17 @@ impl OutputFolder {
         let drift = relative_drift(self.stats.e0, e.total);
         line.clear();
         push_time(line, t);
-        for v in [e.kinetic, e.potential, e.elastic, e.total, drift] {
+        for v in [
+            e.kinetic,
+            e.potential,
+            e.elastic,
+            e.total,
+            drift,
+            e.contact,
+            e.limit,
+            e.dissipated,
+            e.balance,
+        ] {
             push_num(line, b',', v);
         }
         line.push(b'\n');

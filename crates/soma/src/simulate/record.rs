@@ -29,6 +29,20 @@ pub struct EnergySample {
     pub elastic: f64,
     /// kinetic + potential + elastic.
     pub total: f64,
+    /// Energy stored in the ground contacts, Σ k δ^(n+1) / (n+1) over the spheres in contact
+    /// (the potential of the Hunt-Crossley spring k δ^n).
+    pub contact: f64,
+    /// Energy stored in the range-of-motion limits, Σ ½ k_lim e² over the angles past a limit
+    /// by e.
+    pub limit: f64,
+    /// Work done since t = 0 by the joints' damping and friction, the limits' damping and the
+    /// contacts' damping and friction (≥ 0, never decreasing): the time integral of their
+    /// dissipated power, taken with the integrator's own weights.
+    pub dissipated: f64,
+    /// The energy balance (total + contact + limit + dissipated − E₀) / max(|E₀|, 1 J), E₀
+    /// the first sample's total + contact + limit: zero for an exact integration without
+    /// drivers or timed loads (whose work it does not count).
+    pub balance: f64,
 }
 
 /// The state and derived quantities of a simulation at one output time, SI units.

@@ -2,7 +2,10 @@
 //! recorder at every output time.
 
 use super::dop853;
-use super::integrate::{dense, dopri5_attempt, fsal, rk4_step, Attempt, Stages, Tolerances};
+use super::integrate::{
+    dense, dopri5_attempt, fsal, rk4_step, Attempt, Stages, Tolerances, DOPRI5_B,
+};
+use super::output::DRIFT_FLOOR_J;
 use super::record::{Recorder, Sample};
 use super::semi_implicit::{advance, StepControl};
 use super::system::{state_len, Setup, SimError, System};
@@ -165,6 +168,67 @@ impl Adaptive {
             Adaptive::Dop853(s) => dop853::fsal(s),
         }
     }
+
+    /// Σ b_j p_j over the stages of an accepted step (`p[j]` a scalar's rate at stage j, `p[0]`
+    /// at the step's start): the step's increment of that scalar's integral, divided by h, as
+    /// if it were one more component of the state.
+    fn quadrature(&self, p: &[f64; STAGE_SLOTS]) -> f64 {
+        match self {
+            Adaptive::Dopri5(_) => DOPRI5_B.iter().zip(p).map(|(b, p)| b * p).sum(),
+            Adaptive::Dop853(_) => dop853::B.iter().map(|&(j, b)| b * p[j]).sum(),
+        }
+    }
+
+    /// The stage evaluated at the accepted step's end (the next step's first).
+    fn end_stage(&self) -> usize {
+        match self {
+            Adaptive::Dopri5(_) => 6,
+            Adaptive::Dop853(_) => dop853::STAGES,
+        }
+    }
+}
+
+/// Room for the dissipated power at each stage of a step (DOP853's 12 and its end, its dense
+/// output's 3 more).
+const STAGE_SLOTS: usize = 16;
+
+/// The work dissipated since t = 0 ([`super::record::EnergySample::dissipated`]), J, kept
+/// along the run: the explicit methods add each step's quadrature of the dissipated power with
+/// their own weights (the integral it would be as a component of the state); the semi-implicit
+/// steps, which evaluate once at each step's start, the trapezoid between those evaluations.
+#[derive(Debug, Clone, Copy, Default)]
+struct Work {
+    /// The work up to the current state, J.
+    done: f64,
+    /// The dissipated power at the current state, W (when `pending` is 0).
+    power: f64,
+    /// The length of the steps taken since the power was last known, s.
+    pending: f64,
+    /// The work at a sample inside a step (dense output), which `done` does not hold.
+    at_sample: Option<f64>,
+    /// E₀ of the balance: the first sample's stored energies, J.
+    e0: Option<f64>,
+}
+
+impl Work {
+    /// The dissipated power `p` at the current state is known: close the trapezoid of a
+    /// semi-implicit step that ended here.
+    fn arrive(&mut self, p: f64) {
+        if self.pending > 0.0 {
+            self.done += 0.5 * self.pending * (self.power + p);
+            self.pending = 0.0;
+        }
+        self.power = p;
+    }
+}
+
+/// The work of a step from (t0, w0) with power p0 to (t0 + h, w1) with power p1 at fraction θ
+/// of it: the cubic Hermite interpolant of its values and rates.
+fn hermite(w0: f64, w1: f64, p0: f64, p1: f64, h: f64, theta: f64) -> f64 {
+    let (t2, t3) = (theta * theta, theta * theta * theta);
+    w0 * (2.0 * t3 - 3.0 * t2 + 1.0)
+        + w1 * (3.0 * t2 - 2.0 * t3)
+        + h * (p0 * (t3 - 2.0 * t2 + theta) + p1 * (t3 - t2))
 }
 
 /// The scratch space of the samples.
@@ -181,6 +245,8 @@ struct Sampler {
     pending: bool,
     /// The time of the last sample recorded, s.
     last: f64,
+    /// The work dissipated, and E₀ of the balance.
+    work: Work,
 }
 
 impl Sampler {
@@ -193,6 +259,7 @@ impl Sampler {
             joint_moments: vec![0.0; 3 * n + 3],
             pending: false,
             last: 0.0,
+            work: Work::default(),
         }
     }
 
@@ -211,6 +278,9 @@ impl Sampler {
             Ok(w) => w,
             Err(e) => return Ok(Err(e)),
         };
+        if self.work.at_sample.is_none() {
+            self.work.arrive(sys.dissipation);
+        }
         self.emit(sys, t, x, with_rates, rec, progress)
     }
 
@@ -295,6 +365,12 @@ impl Sampler {
             *j = passive + driver;
         }
         let m = sys.momenta();
+        let mut energy = sys.energy();
+        let w = &mut self.work;
+        energy.dissipated = w.at_sample.take().unwrap_or(w.done);
+        let stored = energy.total + energy.contact + energy.limit;
+        let e0 = *w.e0.get_or_insert(stored);
+        energy.balance = (stored + energy.dissipated - e0) / e0.abs().max(DRIFT_FLOOR_J);
         let sample = Sample {
             t,
             q,
@@ -303,7 +379,7 @@ impl Sampler {
             joint_moments,
             driver_moments: &sys.driver_moments,
             contacts: &sys.contacts,
-            energy: sys.energy(),
+            energy,
             mass_center: m.p_OG_0,
             linear_momentum: m.linear,
             angular_momentum: m.angular_about_mass_center,
@@ -336,13 +412,16 @@ impl Sampler {
             self.settle(sys, t, x, dx, rec, progress)?;
             return Ok(Err(e));
         }
+        self.work.arrive(sys.dissipation);
         if self.pending {
             self.pending = false;
             if let Err(e) = self.emit_evaluated(sys, t, x, rec, progress)? {
                 return Ok(Err(e));
             }
         }
-        Ok(advance(sys, t, x, h, dx))
+        let advanced = advance(sys, t, x, h, dx);
+        self.work.pending += h;
+        Ok(advanced)
     }
 
     /// Record a pending sample of (t, x) by an explicit evaluation (before the run ends
@@ -462,11 +541,18 @@ pub fn run<R: Recorder>(
                     evaluations += 1;
                     sampler.implicit_step(&mut sys, t, &mut x, h, &mut dx, rec, progress)?
                 } else {
+                    let mut p = [0.0; 4];
+                    let mut calls = 0;
                     let mut f = |tt: f64, xx: &[f64], d: &mut [f64]| {
                         evaluations += 1;
-                        sys.rhs(tt, xx, d)
+                        let r = sys.rhs(tt, xx, d);
+                        p[calls.min(3)] = sys.dissipation;
+                        calls += 1;
+                        r
                     };
-                    rk4_step(&mut f, t, &mut x, h, &mut stages)
+                    let stepped = rk4_step(&mut f, t, &mut x, h, &mut stages);
+                    sampler.work.done += h / 6.0 * (p[0] + 2.0 * (p[1] + p[2]) + p[3]);
+                    stepped
                 };
                 if let Err(e) = stepped {
                     return Ok(Outcome::Failed {
@@ -505,14 +591,21 @@ pub fn run<R: Recorder>(
                 return Ok(Outcome::Failed { at: 0.0, error: e });
             }
             evaluations += 1;
+            // The dissipated power at each stage of the step (`[0]` at its start).
+            let mut p = [0.0; STAGE_SLOTS];
+            p[0] = sys.dissipation;
             while t < settings.duration && next_out <= n_out {
                 if stop.load(Ordering::Relaxed) {
                     return Ok(Outcome::Interrupted { at: sampler.last });
                 }
                 h = h.min(settings.duration - t);
+                let mut calls = 1;
                 let mut f = |tt: f64, xx: &[f64], d: &mut [f64]| {
                     evaluations += 1;
-                    sys.rhs(tt, xx, d)
+                    let r = sys.rhs(tt, xx, d);
+                    p[calls.min(STAGE_SLOTS - 1)] = sys.dissipation;
+                    calls += 1;
+                    r
                 };
                 let a = match pair.attempt(&mut f, t, &x, h, &tol) {
                     Ok(a) => a,
@@ -535,6 +628,8 @@ pub fn run<R: Recorder>(
                 };
                 if a.error <= 1.0 {
                     let t_new = t + h;
+                    let (w0, p0, p1) = (sampler.work.done, p[0], p[pair.end_stage()]);
+                    let w1 = w0 + h * pair.quadrature(&p);
                     // Outputs inside the step, by dense output.
                     let due =
                         |i: usize| i <= n_out && out_time(i) <= t_new + 1e-12 * t_new.max(1.0);
@@ -556,6 +651,7 @@ pub fn run<R: Recorder>(
                         pair.dense(theta, &mut out);
                         sys.normalize(&mut out);
                         sys.apply_drivers_to_state(to, &mut out);
+                        sampler.work.at_sample = Some(hermite(w0, w1, p0, p1, h, theta));
                         if let Err(e) =
                             sampler.record(&mut sys, to, &out, &mut dx, rec, progress)?
                         {
@@ -569,6 +665,8 @@ pub fn run<R: Recorder>(
                     t = t_new;
                     x.copy_from_slice(pair.x_new());
                     steps += 1;
+                    sampler.work.done = w1;
+                    p[0] = p1;
                     // First same as last: the last stage is ẋ at the new state, unless the
                     // quaternions have drifted from unit length (the dynamics normalize them
                     // anyway): then they are renormalized and k1 is evaluated afresh. The driven
@@ -582,6 +680,7 @@ pub fn run<R: Recorder>(
                                 error: e,
                             });
                         }
+                        p[0] = sys.dissipation;
                     } else {
                         pair.fsal();
                     }

@@ -17,12 +17,15 @@
 // Index loops over several arrays at once read closer to the formulas than zipped iterators.
 #![allow(clippy::needless_range_loop)]
 
-use super::contact::{contact_point, ground_contact, ground_force, ContactSphere, Ground};
+use super::contact::{
+    contact_point, ground_contact, ground_force, spring_force, ContactSphere, Ground,
+};
 use super::functions::TimeFunction;
 use super::record::{ContactSample, EnergySample};
 use crate::dynamics::{
     add_point_damping, hybrid_dynamics_aba_unchecked, mass_matrix_crba, passive, DynamicsError,
-    ExternalLoad, Forces, ImplicitDamping, JointProperties, LimitArcs, LoadFrame, Workspace,
+    ExternalLoad, Forces, ImplicitDamping, JointProperties, LimitArcs, LoadFrame, PassiveEnergy,
+    Workspace,
 };
 use crate::kinematics::{
     momenta, update_positions_unchecked, update_velocities_unchecked, Configuration,
@@ -158,7 +161,13 @@ pub struct System<'a> {
     pub(crate) driver_moments: Vec<f64>,
     pub(crate) loads: Vec<ExternalLoad>,
     pub(crate) contacts: Vec<ContactSample>,
-    pub(crate) elastic: f64,
+    /// The joints' stored energies and dissipated power at the evaluated state.
+    pub(crate) passive: PassiveEnergy,
+    /// The energy stored in the contacts at the evaluated state, Σ k δ^(n+1) / (n+1), J.
+    pub(crate) contact_energy: f64,
+    /// The power dissipated at the evaluated state by the joints (damping, friction, the
+    /// limits' damping) and the contacts (normal damping, friction), W (≥ 0).
+    pub(crate) dissipation: f64,
     pub(crate) ws: Workspace,
     driven: Vec<bool>,
     prescribed: Vec<bool>,
@@ -215,7 +224,9 @@ impl<'a> System<'a> {
                     depth: 0.0,
                 })
                 .collect(),
-            elastic: 0.0,
+            passive: PassiveEnergy::default(),
+            contact_energy: 0.0,
+            dissipation: 0.0,
             ws: Workspace::new(model),
             driven,
             prescribed,
@@ -427,7 +438,7 @@ impl<'a> System<'a> {
         update_velocities_unchecked(self.model, &self.y, &mut self.ws.kin);
         // Passive joint moments.
         self.tau.fill(0.0);
-        self.elastic = if let Some(h) = implicit {
+        self.passive = if let Some(h) = implicit {
             let e = passive(
                 self.model,
                 &self.cfg,
@@ -473,6 +484,8 @@ impl<'a> System<'a> {
                 self.loads.push(l.load);
             }
         }
+        self.contact_energy = 0.0;
+        self.dissipation = self.passive.dissipation;
         for (c, sample) in self.setup.contacts.iter().zip(self.contacts.iter_mut()) {
             let i = c.body - 1;
             let kin = &self.ws.kin;
@@ -498,6 +511,13 @@ impl<'a> System<'a> {
             sample.force = f;
             sample.depth = depth;
             if depth > 0.0 {
+                // Stored: the spring k δ^n's potential; dissipated: minus the power of the
+                // force on P less the spring's -dV/dt = k δ^n v_z (the normal damping, the
+                // clamp that keeps F_n ≥ 0, and friction).
+                let g = &self.setup.ground;
+                let spring = spring_force(g, depth);
+                self.contact_energy += spring * depth / (g.exponent + 1.0);
+                self.dissipation -= f.dot(&v) - spring * v.z;
                 let S = kin.S_0K[i];
                 self.loads.push(ExternalLoad {
                     body: c.body,
@@ -633,11 +653,17 @@ impl<'a> System<'a> {
             .enumerate()
             .map(|(i, b)| -b.mass * self.setup.gravity.dot(&kin.p_OGk_0[i]))
             .sum();
+        let elastic = self.passive.spring;
         EnergySample {
             kinetic,
             potential,
-            elastic: self.elastic,
-            total: kinetic + potential + self.elastic,
+            elastic,
+            total: kinetic + potential + elastic,
+            contact: self.contact_energy,
+            limit: self.passive.limit,
+            // The run loop adds the work dissipated and the balance.
+            dissipated: 0.0,
+            balance: 0.0,
         }
     }
 
