@@ -147,6 +147,10 @@ enum Command {
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+        /// Significant digits of every number in the CSV files and trajectory.mot, 1 to 17
+        /// (17: each value parses back exactly) [default: 10, times with 9 decimals].
+        #[arg(long)]
+        digits: Option<u64>,
         /// List the built-in scenarios and exit.
         #[arg(long)]
         list: bool,
@@ -364,6 +368,7 @@ fn run(command: Command) -> Result<(String, u8), CliError> {
             out,
             duration,
             quiet,
+            digits,
             list,
         } => {
             if list {
@@ -376,6 +381,7 @@ fn run(command: Command) -> Result<(String, u8), CliError> {
                 Path::new(&out),
                 duration,
                 quiet,
+                digits,
             )?;
             return Ok((r.text, r.code));
         }

@@ -1,7 +1,7 @@
 //! `soma simulate`: run a scenario (a file or a built-in) and write its results folder.
 
 use crate::CliError;
-use soma::simulate::output::{summary_text, OutputFolder, RunInfo, RunStatus};
+use soma::simulate::output::{summary_text, OutputFolder, RunInfo, RunStatus, MAX_DIGITS};
 use soma::simulate::{load_scenario, run, Method, Outcome, BUILTIN_SCENARIOS, DEFAULT_SCENARIO};
 use std::io::IsTerminal;
 use std::path::Path;
@@ -36,7 +36,13 @@ pub fn simulate(
     out: &Path,
     duration: Option<f64>,
     quiet: bool,
+    digits: Option<u64>,
 ) -> Result<Report, CliError> {
+    if let Some(n) = digits.filter(|n| !(1..=MAX_DIGITS as u64).contains(n)) {
+        return Err(CliError(format!(
+            "--digits {n}: must be a whole number of significant digits from 1 to {MAX_DIGITS}"
+        )));
+    }
     let mut sc = load_scenario(scenario)?;
     if let Some(d) = duration {
         if !(d.is_finite() && d > 0.0) {
@@ -82,6 +88,9 @@ pub fn simulate(
         duration: sc.settings.duration,
     };
     let mut folder = OutputFolder::create(out, &sc.model, &info)?;
+    if let Some(n) = digits {
+        folder.set_digits(n as usize);
+    }
     let stop = Arc::new(AtomicBool::new(false));
     {
         let stop = stop.clone();

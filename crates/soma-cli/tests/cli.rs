@@ -982,3 +982,71 @@ fn ctrl_c_keeps_a_valid_result() {
     assert!(!partial, "a .partial file was left");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+// ---- Full-precision results (issue 14) ----
+
+#[test]
+fn simulate_digits_17_writes_values_that_round_trip() {
+    // With --digits 17 every number of every CSV file and of trajectory.mot is the correctly
+    // rounded 17-digit text of an f64 (`{:.16e}`): parsing it gives that f64 back exactly.
+    let dir = std::env::temp_dir().join(format!("soma-digits-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let d = dir.to_string_lossy().to_string();
+    let out = soma(&[
+        "simulate",
+        "fall",
+        "--duration",
+        "0.05",
+        "--digits",
+        "17",
+        "--out",
+        &d,
+        "--quiet",
+    ]);
+    assert!(out.starts_with("exit: 0"), "{out}");
+    let mut checked = 0;
+    for name in [
+        "trajectory.csv",
+        "joint_moments.csv",
+        "contacts.csv",
+        "energy.csv",
+        "momentum.csv",
+        "trajectory.mot",
+    ] {
+        let text = std::fs::read_to_string(dir.join(name)).unwrap();
+        // The .mot's data follow its `endheader` and column-name lines.
+        let rows: Vec<&str> = match text.split_once("endheader\n") {
+            Some((_, data)) => data.lines().skip(1).collect(),
+            None => text.lines().skip(1).collect(),
+        };
+        assert!(rows.len() >= 5, "{name}: {} rows", rows.len());
+        for row in rows {
+            for field in row.split([',', '\t']) {
+                let v: f64 = field.parse().unwrap_or_else(|_| panic!("{name}: {field}"));
+                assert_eq!(format!("{v:.16e}"), field, "{name}");
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 1000, "{checked}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn simulate_digits_out_of_range_is_an_error() {
+    let dir = std::env::temp_dir().join(format!("soma-digits-bad-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let d = dir.to_string_lossy().to_string();
+    for n in ["0", "18"] {
+        let out = soma(&["simulate", "--digits", n, "--out", &d, "--quiet"]);
+        assert!(out.starts_with("exit: 1"), "{out}");
+        assert!(
+            out.contains(&format!(
+                "--digits {n}: must be a whole number of significant digits from 1 to 17"
+            )),
+            "{out}"
+        );
+        assert!(!out.contains("panicked"), "{out}");
+        assert!(!dir.exists(), "no folder is made");
+    }
+}

@@ -388,16 +388,33 @@ fn write_atomic(dir: &Path, name: &str, bytes: &[u8]) -> Result<(), OutputError>
     fs::rename(&partial, &path).map_err(|e| io_err(&path, "rename into", e))
 }
 
-/// A value in the files' number format (`{:.9e}`), after the separator `sep`.
-fn push_num(line: &mut Vec<u8>, sep: u8, v: f64) {
+/// The most significant digits [`OutputFolder::set_digits`] takes: 17 give back every f64
+/// exactly when parsed.
+pub const MAX_DIGITS: usize = 17;
+
+/// A value in the files' number format (`{:.9e}`, or with `digits` significant digits
+/// `{:.(digits-1)e}`), after the separator `sep`.
+fn push_num(line: &mut Vec<u8>, sep: u8, v: f64, digits: Option<usize>) {
     let v = v + 0.0; // -0 is written as 0
     line.push(sep);
-    super::sci::push_sci9(line, v);
+    match digits {
+        None => super::sci::push_sci9(line, v),
+        Some(d) => push_digits(line, v, d),
+    }
 }
 
-/// A time in the files' time format (`{:.9}`).
-fn push_time(line: &mut Vec<u8>, t: f64) {
-    super::sci::push_fixed9(line, t + 0.0);
+/// A time in the files' time format (`{:.9}`, or with `digits` significant digits as
+/// [`push_num`] writes the values).
+fn push_time(line: &mut Vec<u8>, t: f64, digits: Option<usize>) {
+    match digits {
+        None => super::sci::push_fixed9(line, t + 0.0),
+        Some(d) => push_digits(line, t + 0.0, d),
+    }
+}
+
+/// v as `{:.(digits-1)e}` (the standard library's exact, correctly rounded formatting).
+fn push_digits(line: &mut Vec<u8>, v: f64, digits: usize) {
+    let _ = write!(line, "{:.*e}", digits.saturating_sub(1), v);
 }
 
 /// One bucket of an envelope: its lowest and highest point (t, v).
@@ -562,6 +579,9 @@ pub struct OutputFolder {
     stats: Stats,
     plots: Plots,
     broken: Option<(PathBuf, String)>,
+    /// Significant digits of the files' numbers ([`OutputFolder::set_digits`]); None: the
+    /// default formats.
+    digits: Option<usize>,
 }
 
 impl std::fmt::Debug for OutputFolder {
@@ -697,6 +717,7 @@ impl OutputFolder {
             momentum,
             line: Vec::with_capacity(line.capacity()),
             angles: Vec::with_capacity(16 * n),
+            digits: None,
             stats,
             plots,
             broken: None,
@@ -802,35 +823,45 @@ impl OutputFolder {
         Ok(())
     }
 
+    /// Write the numbers of every CSV file and of `trajectory.mot` (times included) with
+    /// `digits` significant digits, as `{:.(digits-1)e}` (e.g. `1.0106000000000000e0` for 17),
+    /// instead of the default `{:.9e}` (10 digits; times `{:.9}`). `digits` is taken within
+    /// 1..=[`MAX_DIGITS`]; with 17, parsing the text gives back each f64 exactly. For the
+    /// samples recorded after the call (call it before the first).
+    pub fn set_digits(&mut self, digits: usize) {
+        self.digits = Some(digits.clamp(1, MAX_DIGITS));
+    }
+
     fn write_rows(&mut self, s: &Sample) -> Result<(), OutputError> {
         let t = s.t;
+        let d = self.digits;
         let line = &mut self.line;
         // The angles (deg) appear in both trajectory files: formatted once.
         let angles = &mut self.angles;
         angles.clear();
         for &v in &s.q[3..] {
-            push_num(angles, b',', v.to_degrees());
+            push_num(angles, b',', v.to_degrees(), d);
         }
 
         // trajectory.csv
         line.clear();
-        push_time(line, t);
+        push_time(line, t, d);
         for &v in &s.q[..3] {
-            push_num(line, b',', v);
+            push_num(line, b',', v, d);
         }
         line.extend_from_slice(angles);
         for &v in s.y {
-            push_num(line, b',', v);
+            push_num(line, b',', v, d);
         }
         line.push(b'\n');
         self.trajectory.write(line)?;
 
         // trajectory.mot: root position mapped to OpenSim's axes (see `to_opensim`).
         line.clear();
-        push_time(line, t);
+        push_time(line, t, d);
         let r = to_opensim(Vector3::new(s.q[0], s.q[1], s.q[2]));
         for v in r.iter() {
-            push_num(line, b'\t', *v);
+            push_num(line, b'\t', *v, d);
         }
         let start = line.len();
         line.extend_from_slice(angles);
@@ -843,17 +874,17 @@ impl OutputFolder {
 
         // joint_moments.csv
         line.clear();
-        push_time(line, t);
+        push_time(line, t, d);
         for &v in s.joint_moments {
-            push_num(line, b',', v);
+            push_num(line, b',', v, d);
         }
         if s.driver_moments.is_empty() {
             for _ in 0..self.n {
-                push_num(line, b',', 0.0);
+                push_num(line, b',', 0.0, d);
             }
         } else {
             for &v in s.driver_moments {
-                push_num(line, b',', v);
+                push_num(line, b',', v, d);
             }
         }
         line.push(b'\n');
@@ -861,17 +892,17 @@ impl OutputFolder {
 
         // contacts.csv
         line.clear();
-        push_time(line, t);
+        push_time(line, t, d);
         let mut total = Vector3::zeros();
         for c in s.contacts {
             for v in c.force.iter().chain(c.point.iter()) {
-                push_num(line, b',', *v);
+                push_num(line, b',', *v, d);
             }
-            push_num(line, b',', c.depth);
+            push_num(line, b',', c.depth, d);
             total += c.force;
         }
         for v in total.iter() {
-            push_num(line, b',', *v);
+            push_num(line, b',', *v, d);
         }
         line.push(b'\n');
         self.contacts.write(line)?;
@@ -880,7 +911,7 @@ impl OutputFolder {
         let e = s.energy;
         let drift = relative_drift(self.stats.e0, e.total);
         line.clear();
-        push_time(line, t);
+        push_time(line, t, d);
         for v in [
             e.kinetic,
             e.potential,
@@ -892,14 +923,14 @@ impl OutputFolder {
             e.dissipated,
             e.balance,
         ] {
-            push_num(line, b',', v);
+            push_num(line, b',', v, d);
         }
         line.push(b'\n');
         self.energy.write(line)?;
 
         // momentum.csv
         line.clear();
-        push_time(line, t);
+        push_time(line, t, d);
         let h = s.angular_momentum;
         for v in s
             .mass_center
@@ -907,9 +938,9 @@ impl OutputFolder {
             .chain(s.linear_momentum.iter())
             .chain(h.iter())
         {
-            push_num(line, b',', *v);
+            push_num(line, b',', *v, d);
         }
-        push_num(line, b',', h.norm());
+        push_num(line, b',', h.norm(), d);
         line.push(b'\n');
         self.momentum.write(line)?;
         Ok(())
@@ -1597,6 +1628,71 @@ pub fn summary_text(s: &Summary) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn digits_17_round_trip_every_f64_exactly() {
+        // --digits 17: the text of any f64 (normal, subnormal, extreme, ±0) parses back to
+        // the same bits (-0 is written as 0); without --digits the formats are the default.
+        let mut r = crate::test_util::Lcg(97);
+        let mut values = vec![
+            0.0,
+            -0.0,
+            f64::MIN_POSITIVE,
+            f64::MIN_POSITIVE / 3.0,
+            5e-324,
+            -5e-324,
+            f64::MAX,
+            f64::MIN,
+            f64::EPSILON,
+            1.0 - f64::EPSILON / 2.0,
+            0.1,
+            1.0106,
+            2.9999999999999996,
+            1e22,
+            1e23,
+        ];
+        for _ in 0..200_000 {
+            // Random bit patterns: every exponent, subnormals included.
+            let bits = ((r.next() + 1.0) * 2f64.powi(31)) as u64
+                ^ (((r.next() + 1.0) * 2f64.powi(31)) as u64) << 32;
+            let v = f64::from_bits(bits);
+            if v.is_finite() {
+                values.push(v);
+            }
+            values.push(r.next() * 10f64.powi((r.next() * 300.0) as i32));
+        }
+        let mut line = Vec::new();
+        for &v in &values {
+            for time in [false, true] {
+                line.clear();
+                if time {
+                    push_time(&mut line, v, Some(MAX_DIGITS));
+                } else {
+                    push_num(&mut line, b',', v, Some(MAX_DIGITS));
+                }
+                let text = std::str::from_utf8(&line).unwrap().trim_start_matches(',');
+                let back: f64 = text.parse().unwrap();
+                assert_eq!(back.to_bits(), (v + 0.0).to_bits(), "{v:e} written {text}");
+            }
+        }
+        let subnormals = values.iter().filter(|v| v.is_subnormal()).count();
+        assert!(subnormals > 2, "{subnormals} subnormals");
+        // The default formats are those of before.
+        for &v in &values[..1000] {
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            push_num(&mut a, b',', v, None);
+            b.push(b',');
+            super::super::sci::push_sci9(&mut b, v + 0.0);
+            assert_eq!(a, b);
+        }
+        line.clear();
+        push_num(&mut line, b',', 1.0106, Some(3));
+        push_time(&mut line, 0.07, Some(17));
+        assert_eq!(
+            std::str::from_utf8(&line).unwrap(),
+            ",1.01e07.0000000000000007e-2"
+        );
+    }
 
     #[test]
     fn envelope_is_bounded_and_keeps_peaks() {

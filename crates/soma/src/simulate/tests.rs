@@ -716,3 +716,217 @@ fn adaptive_semi_implicit_euler_keeps_its_step_bounds_and_output_times() {
         assert!((t - i as f64 * 0.01).abs() < 1e-12, "sample {i} at {t}");
     }
 }
+
+fn dop853(rtol: f64) -> Method {
+    Method::Dop853(Tolerances {
+        rtol,
+        atol: rtol * 1e-1,
+        max_step: 0.01,
+        min_step: 1e-12,
+    })
+}
+
+/// The energy stored at a sample: kinetic, potential, springs, contacts and limits, J.
+fn stored(e: &EnergySample) -> f64 {
+    e.total + e.contact + e.limit
+}
+
+#[test]
+fn limit_bounces_conserve_energy_at_nonzero_beta_for_every_sequence() {
+    // Issue 14: no gravity, no damping; the left wrist at β = 40° moving at (6, 0, 4) rad/s
+    // bounces off an α limit of ±30° (stiffness 300, damping 0). With M = Σ Q_i w_i the
+    // kinetic energy between bounces went 0.05710 → 0.02324 → 0.05717 J; with Wᵀ M = Q it
+    // stays, for every sequence of the angles.
+    use crate::dynamics::AngleLimits;
+    use crate::rotation::Sequence;
+    let m = male();
+    let wrist = m
+        .bodies()
+        .iter()
+        .position(|b| b.joint == "left_wrist")
+        .unwrap();
+    let mut q = vec![0.0; 54];
+    q[3 * wrist + 4] = 40f64.to_radians();
+    let cfg = Configuration::from_coordinates(&m, &q).unwrap();
+    let mut y = vec![0.0; 54];
+    y[3 * wrist + 3] = 6.0;
+    y[3 * wrist + 5] = 4.0;
+    for sequence in [
+        Sequence::XYZ,
+        Sequence::XZY,
+        Sequence::YXZ,
+        Sequence::YZX,
+        Sequence::ZXY,
+        Sequence::ZYX,
+    ] {
+        let mut s = setup(&m);
+        s.gravity = Vector3::zeros();
+        s.joints[wrist] = Some(JointProperties {
+            limits: Some(AngleLimits {
+                lower: [-30f64.to_radians(), -3.0, -3.0],
+                upper: [30f64.to_radians(), 3.0, 3.0],
+                stiffness: 300.0,
+                damping: 0.0,
+                sequence,
+            }),
+            ..Default::default()
+        });
+        let (mem, out) = simulate(&m, &s, &cfg, &y, 1.5, 400.0, dop853(1e-11));
+        assert!(
+            matches!(out, Outcome::Completed { .. }),
+            "{sequence:?}: {out:?}"
+        );
+        let e0 = stored(&mem.energy[0]);
+        let mut bounces = 0;
+        let mut worst: f64 = 0.0;
+        for w in mem.energy.windows(2) {
+            if w[0].limit == 0.0 && w[1].limit > 0.0 {
+                bounces += 1;
+            }
+            worst = worst.max((stored(&w[1]) - e0).abs() / e0);
+            assert_eq!(w[1].dissipated, 0.0, "{sequence:?}: nothing dissipates");
+        }
+        assert!(bounces >= 3, "{sequence:?}: {bounces} bounces");
+        assert!(
+            worst <= 1e-8,
+            "{sequence:?}: energy changed by {worst:e} of {e0} J"
+        );
+    }
+}
+
+#[test]
+fn free_flight_conserves_energy_and_angular_momentum_to_1e_10() {
+    // No gravity, no contact, no joint properties, every joint moving: over 2 s at dop853
+    // rtol 1e-12, the energy and the angular momentum about the mass centre stay within 1e-10
+    // of their initial values (relative).
+    let m = male();
+    let mut s = setup(&m);
+    s.gravity = Vector3::zeros();
+    let q: Vec<f64> = (0..54)
+        .map(|i| {
+            if i < 3 {
+                0.0
+            } else {
+                0.3 * ((i as f64) * 1.1).sin()
+            }
+        })
+        .collect();
+    let cfg = Configuration::from_coordinates(&m, &q).unwrap();
+    let y: Vec<f64> = (0..54)
+        .map(|i| 0.5 + 0.4 * ((i as f64) * 0.6).cos())
+        .collect();
+    assert!(y.iter().all(|v| v.abs() > 0.05));
+    let (mem, out) = simulate(&m, &s, &cfg, &y, 2.0, 50.0, dop853(1e-12));
+    assert!(matches!(out, Outcome::Completed { .. }), "{out:?}");
+    let e0 = mem.energy[0].total;
+    let h0 = mem.angular_momentum[0];
+    assert!(e0 > 1.0 && h0.norm() > 1.0, "{e0} {h0}");
+    for (e, h) in mem.energy.iter().zip(&mem.angular_momentum) {
+        let de = (e.total - e0).abs() / e0;
+        let dh = (h - h0).norm() / h0.norm();
+        assert!(
+            de <= 1e-10 && dh <= 1e-10,
+            "energy {de:e}, angular momentum {dh:e}"
+        );
+        assert!(e.balance.abs() <= 1e-10, "balance {:e}", e.balance);
+    }
+}
+
+#[test]
+fn fall_starts_with_no_sphere_deeper_than_1_mm() {
+    // Issue 14: `fall` started with the toes 12 mm (right) and 18 mm (left) into the ground,
+    // 744 N and 4.7 J already stored.
+    let (sc, y0) = crate::test_util::builtin_scenario("fall");
+    let settings = RunSettings {
+        duration: 0.01,
+        ..sc.settings
+    };
+    let mut mem = Memory::default();
+    let stop = AtomicBool::new(false);
+    let cfg = &sc.initial.configuration;
+    run(
+        &sc.model,
+        &sc.setup,
+        cfg,
+        &y0,
+        &settings,
+        &mut mem,
+        &stop,
+        &mut |_| {},
+    )
+    .unwrap();
+    for c in &mem.contacts[0] {
+        assert!(c.depth <= 1e-3, "{} is {} m deep", c.name, c.depth);
+    }
+    // The soles are on the ground: the heels and toes within 1 mm above it.
+    for c in mem.contacts[0]
+        .iter()
+        .filter(|c| c.name.contains("heel") || c.name.contains("toe"))
+    {
+        assert!(c.point.z <= 1e-3, "{} is {} m above", c.name, c.point.z);
+    }
+    assert!(
+        mem.energy[0].contact <= 1e-3,
+        "{} J stored",
+        mem.energy[0].contact
+    );
+}
+
+/// The energies of the built-in `fall` run with `method` (its own when None): the largest
+/// |balance_rel|, after checking that the run completes and the dissipated work is ≥ 0 and
+/// never decreases.
+fn fall_balance(method: Option<Method>) -> f64 {
+    let (sc, y0) = crate::test_util::builtin_scenario("fall");
+    let settings = RunSettings {
+        method: method.unwrap_or(sc.settings.method),
+        ..sc.settings
+    };
+    let mut mem = Memory::default();
+    let stop = AtomicBool::new(false);
+    let cfg = &sc.initial.configuration;
+    let out = run(
+        &sc.model,
+        &sc.setup,
+        cfg,
+        &y0,
+        &settings,
+        &mut mem,
+        &stop,
+        &mut |_| {},
+    );
+    let out = out.unwrap();
+    assert!(matches!(out, Outcome::Completed { .. }), "{out:?}");
+    assert_eq!(mem.t.last().copied(), Some(sc.settings.duration));
+    assert!(mem.energy[0].dissipated == 0.0);
+    for w in mem.energy.windows(2) {
+        assert!(w[1].dissipated >= w[0].dissipated, "{:?}", w);
+    }
+    // Most of the energy goes: the body lands and lies still.
+    let last = mem.energy.last().unwrap();
+    assert!(last.dissipated > 0.5 * stored(&mem.energy[0]), "{last:?}");
+    mem.energy
+        .iter()
+        .map(|e| e.balance.abs())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn energy_csv_balances_the_default_fall_to_1e_2() {
+    let worst = fall_balance(None);
+    assert!(worst <= 1e-2, "|balance_rel| reached {worst:e}");
+}
+
+#[test]
+fn limit_damping_without_a_jump_lets_fall_run_at_rtol_1e_9() {
+    // Issue 14: with dopri5 at rtol 1e-9, atol 1e-11 (max_step 1 ms), `fall` stopped at
+    // t = 0.688 s ("step below the minimum") where the right ankle's β limit engaged and its
+    // damping force -c θ̇ jumped. With the damping grown in over the penetration it completes,
+    // and its energy balances to 1e-5.
+    let worst = fall_balance(Some(Method::Dopri5(Tolerances {
+        rtol: 1e-9,
+        atol: 1e-11,
+        max_step: 1e-3,
+        min_step: 1e-10,
+    })));
+    assert!(worst <= 1e-5, "|balance_rel| reached {worst:e}");
+}
