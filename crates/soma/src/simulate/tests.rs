@@ -751,14 +751,8 @@ fn limit_bounces_conserve_energy_at_nonzero_beta_for_every_sequence() {
     let mut y = vec![0.0; 54];
     y[3 * wrist + 3] = 6.0;
     y[3 * wrist + 5] = 4.0;
-    for sequence in [
-        Sequence::XYZ,
-        Sequence::XZY,
-        Sequence::YXZ,
-        Sequence::YZX,
-        Sequence::ZXY,
-        Sequence::ZYX,
-    ] {
+    // The six Tait-Bryan sequences.
+    for sequence in Sequence::ALL[..6].iter().copied() {
         let mut s = setup(&m);
         s.gravity = Vector3::zeros();
         s.joints[wrist] = Some(JointProperties {
@@ -800,18 +794,9 @@ fn free_flight_conserves_energy_and_angular_momentum_to_1e_10() {
     // rtol 1e-12, the energy and the angular momentum about the mass centre stay within 1e-10
     // of their initial values (relative).
     let m = male();
-    let mut s = setup(&m);
+    let (mut s, cfg, _) = springy_free_body(&m);
     s.gravity = Vector3::zeros();
-    let q: Vec<f64> = (0..54)
-        .map(|i| {
-            if i < 3 {
-                0.0
-            } else {
-                0.3 * ((i as f64) * 1.1).sin()
-            }
-        })
-        .collect();
-    let cfg = Configuration::from_coordinates(&m, &q).unwrap();
+    s.joints = vec![None; m.len()];
     let y: Vec<f64> = (0..54)
         .map(|i| 0.5 + 0.4 * ((i as f64) * 0.6).cos())
         .collect();
@@ -836,25 +821,7 @@ fn free_flight_conserves_energy_and_angular_momentum_to_1e_10() {
 fn fall_starts_with_no_sphere_deeper_than_1_mm() {
     // Issue 14: `fall` started with the toes 12 mm (right) and 18 mm (left) into the ground,
     // 744 N and 4.7 J already stored.
-    let (sc, y0) = crate::test_util::builtin_scenario("fall");
-    let settings = RunSettings {
-        duration: 0.01,
-        ..sc.settings
-    };
-    let mut mem = Memory::default();
-    let stop = AtomicBool::new(false);
-    let cfg = &sc.initial.configuration;
-    run(
-        &sc.model,
-        &sc.setup,
-        cfg,
-        &y0,
-        &settings,
-        &mut mem,
-        &stop,
-        &mut |_| {},
-    )
-    .unwrap();
+    let (mem, _) = run_fall(None, Some(0.01));
     for c in &mem.contacts[0] {
         assert!(c.depth <= 1e-3, "{} is {} m deep", c.name, c.depth);
     }
@@ -872,13 +839,12 @@ fn fall_starts_with_no_sphere_deeper_than_1_mm() {
     );
 }
 
-/// The energies of the built-in `fall` run with `method` (its own when None): the largest
-/// |balance_rel|, after checking that the run completes and the dissipated work is ≥ 0 and
-/// never decreases.
-fn fall_balance(method: Option<Method>) -> f64 {
+/// The built-in `fall`, with another method or duration.
+fn run_fall(method: Option<Method>, duration: Option<f64>) -> (Memory, Outcome) {
     let (sc, y0) = crate::test_util::builtin_scenario("fall");
     let settings = RunSettings {
         method: method.unwrap_or(sc.settings.method),
+        duration: duration.unwrap_or(sc.settings.duration),
         ..sc.settings
     };
     let mut mem = Memory::default();
@@ -894,9 +860,16 @@ fn fall_balance(method: Option<Method>) -> f64 {
         &stop,
         &mut |_| {},
     );
-    let out = out.unwrap();
+    (mem, out.unwrap())
+}
+
+/// The energies of the built-in `fall` run with `method` (its own when None): the largest
+/// |balance_rel|, after checking that the run completes and the dissipated work is ≥ 0 and
+/// never decreases.
+fn fall_balance(method: Option<Method>) -> f64 {
+    let (mem, out) = run_fall(method, None);
     assert!(matches!(out, Outcome::Completed { .. }), "{out:?}");
-    assert_eq!(mem.t.last().copied(), Some(sc.settings.duration));
+    assert_eq!(mem.t.last().copied(), Some(3.0));
     assert!(mem.energy[0].dissipated == 0.0);
     for w in mem.energy.windows(2) {
         assert!(w[1].dissipated >= w[0].dissipated, "{:?}", w);
