@@ -251,11 +251,19 @@ fn every_file_is_written_and_parses() {
             "potential_J",
             "elastic_J",
             "total_J",
-            "drift_rel"
+            "drift_rel",
+            "contact_J",
+            "limit_J",
+            "dissipated_J",
+            "balance_rel"
         ]
     );
     assert_eq!(rows.len(), samples);
     assert_eq!(rows[0][5], 0.0, "no drift at the first sample");
+    assert_eq!((rows[0][8], rows[0][9]), (0.0, 0.0), "no work, no balance yet");
+    for w in rows.windows(2) {
+        assert!(w[1][8] >= w[0][8], "the dissipated work never decreases");
+    }
 
     let (h, rows) = read_csv(&dir.join("momentum.csv"));
     assert_eq!((h.len(), rows.len()), (11, samples));
