@@ -380,7 +380,14 @@ fn the_page_quotes_fall_in_full_and_its_examples_load() {
 fn the_page_documents_the_command_and_results() {
     let doc = read(DOC);
     for s in [
-        "soma simulate [SCENARIO|BUILTIN] [--out DIR] [--duration S] [--quiet] [--list]",
+        "soma simulate [SCENARIO|BUILTIN] [--out DIR] [--duration S] [--digits N] [--quiet] [--list]",
+        "Wᵀ M = Q",
+        "s(e) = 3 x² − 2 x³",
+        "### Reading energy.csv",
+        "`contact_J`",
+        "`limit_J`",
+        "`dissipated_J`",
+        "`balance_rel`",
         "FILE:LINE: key: message",
         ".partial",
         "130",

@@ -260,7 +260,11 @@ fn every_file_is_written_and_parses() {
     );
     assert_eq!(rows.len(), samples);
     assert_eq!(rows[0][5], 0.0, "no drift at the first sample");
-    assert_eq!((rows[0][8], rows[0][9]), (0.0, 0.0), "no work, no balance yet");
+    assert_eq!(
+        (rows[0][8], rows[0][9]),
+        (0.0, 0.0),
+        "no work, no balance yet"
+    );
     for w in rows.windows(2) {
         assert!(w[1][8] >= w[0][8], "the dissipated work never decreases");
     }

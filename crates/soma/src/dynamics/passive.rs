@@ -72,7 +72,8 @@ pub struct AngleLimits {
     pub upper: [f64; 3],
     /// Stiffness beyond a limit, N m/rad.
     pub stiffness: f64,
-    /// Damping beyond a limit, N m s/rad.
+    /// Damping beyond a limit, N m s/rad, in full from [`LIMIT_DAMPING_DEPTH`] past it (it
+    /// grows in from zero over that penetration).
     pub damping: f64,
     /// The order of the rotations (a Tait-Bryan sequence; `XYZ`, Huston's, by default).
     pub sequence: Sequence,
@@ -172,8 +173,8 @@ pub fn add_passive_moments(
 /// the viscous damping c I; the friction's μ (ψ (I - t tᵀ) + φ' t tᵀ) with t = ω̂/|ω̂|,
 /// φ(s) = tanh(s/ω_s), ψ = φ/s (μ/ω_s I at rest); and for each active range-of-motion limit
 /// on angle i, c_lim s(e_i) rᵢ rᵢᵀ with rᵢ = (W⁻¹)_iᵀ (the row i of W⁻¹, from θ̇ = W⁻¹ ω̂;
-/// symmetric positive semi-definite). The springs' stiffness
-/// is not included (it is a derivative in q, not ŷ). For linearly implicit integration.
+/// symmetric positive semi-definite). The springs' stiffness is not included (it is a
+/// derivative in q, not ŷ). For linearly implicit integration.
 pub fn add_passive_moments_and_damping(
     model: &Model,
     cfg: &Configuration,
@@ -189,8 +190,8 @@ pub fn add_passive_moments_and_damping(
 /// N m/rad) into `stiffness[k-1]`: the rate of the moments along a relative rotation of the
 /// joint is dτ_k/dt = -K_k ŷ_k (+ the damping terms). For each active range-of-motion limit on
 /// angle i, k_lim rᵢ rᵢᵀ with rᵢ = (W⁻¹)_iᵀ (the rates of rᵢ itself and of the damping's ramp
-/// are left out: exact at rest at the limit); for the spring, S_JN ((k + k3 |φ|²) I + 2 k3 φ φᵀ) S_JNᵀ,
-/// which takes φ̇ ≈ S_JNᵀ ŷ (exact at the neutral orientation, and symmetric positive
+/// are left out: exact at rest at the limit); for the spring,
+/// S_JN ((k + k3 |φ|²) I + 2 k3 φ φᵀ) S_JNᵀ, which takes φ̇ ≈ S_JNᵀ ŷ (exact at the neutral orientation, and symmetric positive
 /// definite). For linearly implicit integration of the stiffness (an approximate K keeps the
 /// integrator consistent: it changes only its stability).
 pub fn add_passive_moments_and_jacobians(
