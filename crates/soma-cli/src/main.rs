@@ -153,6 +153,10 @@ enum Command {
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+        /// Significant digits of every number in the CSV files and trajectory.mot, 1 to 17
+        /// (17: each value parses back exactly) [default: 10, times with 9 decimals].
+        #[arg(long)]
+        digits: Option<u64>,
         /// List the built-in scenarios and exit.
         #[arg(long)]
         list: bool,
@@ -372,6 +376,7 @@ fn run(command: Command) -> Result<(String, u8), CliError> {
             max_output_gb,
             max_steps,
             quiet,
+            digits,
             list,
         } => {
             if list {
@@ -388,6 +393,7 @@ fn run(command: Command) -> Result<(String, u8), CliError> {
                     max_steps,
                 },
                 quiet,
+                digits,
             )?;
             return Ok((r.text, r.code));
         }

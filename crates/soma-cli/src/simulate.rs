@@ -1,7 +1,7 @@
 //! `soma simulate`: run a scenario (a file or a built-in) and write its results folder.
 
 use crate::CliError;
-use soma::simulate::output::{summary_text, OutputFolder, RunInfo, RunStatus};
+use soma::simulate::output::{summary_text, OutputFolder, RunInfo, RunStatus, MAX_DIGITS};
 use soma::simulate::{
     estimate_work, load_scenario, run, Method, Outcome, WorkLimits, BUILTIN_SCENARIOS,
     DEFAULT_SCENARIO,
@@ -48,7 +48,13 @@ pub fn simulate(
     duration: Option<f64>,
     limits: Limits,
     quiet: bool,
+    digits: Option<u64>,
 ) -> Result<Report, CliError> {
+    if let Some(n) = digits.filter(|n| !(1..=MAX_DIGITS as u64).contains(n)) {
+        return Err(CliError(format!(
+            "--digits {n}: must be a whole number of significant digits from 1 to {MAX_DIGITS}"
+        )));
+    }
     for (flag, v) in [
         ("--max-output-gb", limits.max_output_gb),
         ("--max-steps", limits.max_steps),
@@ -68,7 +74,8 @@ pub fn simulate(
         }
         sc.settings.duration = d;
     }
-    let estimate = estimate_work(&sc.model, &sc.setup, &sc.settings);
+    let estimate =
+        estimate_work(&sc.model, &sc.setup, &sc.settings).with_digits(digits.map(|n| n as usize));
     let work_limits = WorkLimits {
         max_bytes: limits.max_output_gb * 1e9,
         max_steps: limits.max_steps,
@@ -148,6 +155,9 @@ pub fn simulate(
     }
     let mut folder = OutputFolder::create(out, &sc.model, &info)?;
     holding.store(true, Ordering::SeqCst);
+    if let Some(n) = digits {
+        folder.set_digits(n as usize);
+    }
     let bar = if !quiet && std::io::stderr().is_terminal() {
         let b = indicatif::ProgressBar::new(1000);
         b.set_style(

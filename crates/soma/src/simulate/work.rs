@@ -6,7 +6,7 @@
 //!
 //! Counts are floats: the requests being checked may exceed any integer type.
 
-use super::output::{numbers_per_row, BYTES_PER_NUMBER};
+use super::output::{bytes_per_number, numbers_per_row, BYTES_PER_NUMBER};
 use super::run::{fixed_steps, steps_per_output, Method, RunSettings};
 use super::system::Setup;
 use crate::model::Model;
@@ -145,6 +145,15 @@ pub fn estimate_work(model: &Model, setup: &Setup, settings: &RunSettings) -> Wo
 }
 
 impl WorkEstimate {
+    /// The same estimate for files written with `digits` significant digits
+    /// ([`bytes_per_number`]; None: the default format).
+    pub fn with_digits(self, digits: Option<usize>) -> WorkEstimate {
+        WorkEstimate {
+            bytes: self.rows * self.numbers_per_row as f64 * bytes_per_number(digits),
+            ..self
+        }
+    }
+
     /// Refuse a run of `settings` (those estimated) that exceeds `limits`, or whose
     /// `min_step` the time cannot resolve at the end time: the size first, then the steps,
     /// then the smallest step.
