@@ -12,7 +12,6 @@ mod view;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use soma::anthropometry::{self, DEFAULT_MODEL};
-use soma::model::file::load_model;
 use soma::model::Model;
 use soma::pose::load_pose;
 use soma::units::UnitSystem;
@@ -339,22 +338,10 @@ impl<E: std::fmt::Display> From<E> for CliError {
     }
 }
 
-/// Load a model: a path if a file of that name exists, else a built-in name.
+/// Load a model by the library's one rule (`soma::anthropometry::load_named`): `builtin:NAME`,
+/// a regular file, else a built-in name.
 pub fn resolve_model(arg: &str) -> Result<Model, CliError> {
-    let path = Path::new(arg);
-    if path.exists() {
-        return load_model(path).map_err(CliError::from);
-    }
-    match anthropometry::load_builtin(arg) {
-        Some(r) => r.map_err(CliError::from),
-        None => {
-            let names: Vec<&str> = anthropometry::BUILTINS.iter().map(|b| b.name).collect();
-            Err(CliError(format!(
-                "{arg}: no such file, and not a built-in model (built-ins: {})",
-                names.join(", ")
-            )))
-        }
-    }
+    anthropometry::load_named(arg, None).map_err(CliError::from)
 }
 
 fn run(command: Command) -> Result<(String, u8), CliError> {

@@ -76,9 +76,9 @@ pub struct Pose {
 /// What went wrong in a pose file.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum PoseErrorKind {
-    /// The file cannot be read.
+    /// The file cannot be read (missing, a symbolic link loop, not a regular file, too large).
     #[error("cannot read the file: {0}")]
-    Io(String),
+    Io(#[from] crate::io::read::ReadError),
     /// TOML or JSON syntax, an unknown key, a value of the wrong type.
     #[error("{0}")]
     Syntax(String),
@@ -462,10 +462,10 @@ pub fn parse_pose(
 /// Read and parse a pose file; TOML unless the name ends in `.json`.
 pub fn load_pose(model: &Model, path: &Path) -> Result<Pose, PoseError> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| {
+    let text = crate::io::read::read_text(path, crate::io::read::TEXT_CAP).map_err(|e| {
         PoseError::from(PoseErrorDetail {
             file: Some(name.clone()),
-            ..PoseErrorDetail::new(PoseErrorKind::Io(e.to_string()))
+            ..PoseErrorDetail::new(PoseErrorKind::Io(e))
         })
     })?;
     parse_pose(model, &text, Syntax::from_path(path), Some(&name))

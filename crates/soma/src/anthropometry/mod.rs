@@ -3,8 +3,12 @@
 //! The built-in models are shipped as ordinary model files (`data/models/*.toml` in the
 //! repository), compiled into the library, and load through the same parser as a user's file.
 
-use crate::model::file::{parse_model, ModelFileError, Syntax};
+use crate::io::read::{resolve_source, ReadError, Source};
+use crate::model::file::{
+    load_model, parse_model, FileErrorDetail, FileErrorKind, ModelFileError, Syntax,
+};
 use crate::model::Model;
+use std::path::Path;
 
 pub mod geometric;
 pub mod scaling;
@@ -48,6 +52,44 @@ pub fn builtin(name: &str) -> Option<&'static Builtin> {
 /// Load a built-in model by name. `None` if there is no such built-in.
 pub fn load_builtin(name: &str) -> Option<Result<Model, ModelFileError>> {
     builtin(name).map(|b| parse_model(b.text, Syntax::Toml, Some(&format!("builtin:{}", b.name))))
+}
+
+/// Load the model that an argument names (on the command line, or a scenario's `model`), by the
+/// one rule of [`resolve_source`]: `builtin:NAME` is a built-in only; a bare name is a regular
+/// file of that name if there is one (relative to `dir` when given), else the built-in of that
+/// name; a directory does not shadow a built-in.
+pub fn load_named(arg: &str, dir: Option<&Path>) -> Result<Model, ModelFileError> {
+    let names = || {
+        BUILTINS
+            .iter()
+            .map(|b| b.name)
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let not_builtin = |file_checked: bool| {
+        ModelFileError::from(FileErrorDetail {
+            file: Some(arg.to_string()),
+            line: None,
+            column: None,
+            body: None,
+            name: None,
+            field: None,
+            kind: FileErrorKind::NotBuiltin {
+                file_checked,
+                builtins: names(),
+            },
+        })
+    };
+    match resolve_source(arg, dir, |n| builtin(n).is_some()) {
+        Source::Builtin(name) => load_builtin(name).unwrap_or_else(|| Err(not_builtin(false))),
+        Source::File(path) => load_model(&path).map_err(|e| {
+            if e.kind == FileErrorKind::Io(ReadError::NotFound) {
+                not_builtin(true)
+            } else {
+                e
+            }
+        }),
+    }
 }
 
 #[cfg(test)]

@@ -7,6 +7,7 @@
 
 use super::{Body, BuildError, Erratum, Model, ModelInfo, ModelRule, Provenance};
 use crate::inertia::{Inertia, Tolerance};
+use crate::io::read::{read_text, ReadError, TEXT_CAP};
 use crate::units::{self, UnitError};
 use nalgebra::Vector3;
 use serde::Deserialize;
@@ -20,9 +21,18 @@ pub const FORMAT_TAG: &str = "soma-model/1";
 /// What went wrong in a model file.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum FileErrorKind {
-    /// The file cannot be read.
+    /// The file cannot be read (missing, a symbolic link loop, not a regular file, too large).
     #[error("cannot read the file: {0}")]
-    Io(String),
+    Io(#[from] ReadError),
+    /// A name that is neither a model file nor a built-in model (`file_checked`: a bare name,
+    /// for which no file was found either; false for `builtin:NAME`).
+    #[error("{}not a built-in model (built-ins: {builtins})", if *.file_checked { "no such file, and " } else { "" })]
+    NotBuiltin {
+        /// Whether a file of that name was looked for.
+        file_checked: bool,
+        /// The built-in names, comma-separated.
+        builtins: String,
+    },
     /// TOML or JSON syntax, a missing or unknown field, a value of the wrong type.
     #[error("{0}")]
     Syntax(String),
@@ -161,6 +171,7 @@ struct RawModel {
 struct RawLandmark {
     name: String,
     body: usize,
+    #[serde(deserialize_with = "triple")]
     position: [f64; 3],
     note: Option<String>,
 }
@@ -196,7 +207,9 @@ struct RawBody {
     name: String,
     lower_body: usize,
     mass: f64,
+    #[serde(deserialize_with = "triple")]
     origin: [f64; 3],
+    #[serde(deserialize_with = "triple")]
     mass_center: [f64; 3],
     inertia: RawInertia,
     source: Option<String>,
@@ -204,6 +217,20 @@ struct RawBody {
     printed: BTreeMap<String, f64>,
     joint: Option<String>,
 }
+
+/// An `[x, y, z]` array of exactly three numbers ("expected 3 numbers, found 4", as the pose and
+/// scenario readers say; serde's `[f64; 3]` would silently drop a fourth entry in TOML).
+fn triple<'de, D: serde::Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Error> {
+    let v = Vec::<f64>::deserialize(d)?;
+    <[f64; 3]>::try_from(v.as_slice()).map_err(|_| {
+        serde::de::Error::custom(format!("expected 3 numbers [x, y, z], found {}", v.len()))
+    })
+}
+
+/// The largest accepted `inertia_rounding`, kg m^2 (after unit conversion): the rounding of a
+/// printed table is a few units of its last digit, far below this. A larger value would turn the
+/// inertia rules off (an infinite or NaN one disables them all).
+pub const MAX_INERTIA_ROUNDING: f64 = 1e-3;
 
 #[derive(Debug, Deserialize)]
 #[serde(untagged)]
@@ -257,6 +284,8 @@ struct Lines {
     bodies: Vec<(usize, BTreeMap<String, usize>)>,
     /// [units] key -> line.
     units: BTreeMap<String, usize>,
+    /// The line of `tolerance.inertia_rounding`.
+    tolerance: Option<usize>,
 }
 
 /// The 1-based line of a byte offset in a text (shared by the file readers).
@@ -281,11 +310,17 @@ fn toml_lines(text: &str) -> Lines {
         body: Vec<toml::Spanned<BTreeMap<String, toml::Spanned<serde::de::IgnoredAny>>>>,
         #[serde(default)]
         units: BTreeMap<String, toml::Spanned<serde::de::IgnoredAny>>,
+        #[serde(default)]
+        tolerance: BTreeMap<String, toml::Spanned<serde::de::IgnoredAny>>,
     }
     let Ok(p) = toml::from_str::<Probe>(text) else {
         return Lines::default();
     };
     Lines {
+        tolerance: p
+            .tolerance
+            .get("inertia_rounding")
+            .map(|v| line_of(text, v.span().start)),
         units: p
             .units
             .iter()
@@ -345,6 +380,7 @@ fn json_lines(text: &str, count: usize) -> Lines {
     Lines {
         bodies,
         units: BTreeMap::new(),
+        tolerance: None,
     }
 }
 
@@ -407,10 +443,10 @@ impl LazyLines<'_> {
 /// Read and parse a model file; TOML unless the name ends in `.json`.
 pub fn load_model(path: &Path) -> Result<Model, ModelFileError> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| {
+    let text = read_text(path, TEXT_CAP).map_err(|e| {
         ModelFileError::from(FileErrorDetail {
             file: Some(name.clone()),
-            ..FileErrorDetail::new(FileErrorKind::Io(e.to_string()))
+            ..FileErrorDetail::new(FileErrorKind::Io(e))
         })
     })?;
     parse_model(&text, Syntax::from_path(path), Some(&name))
@@ -440,10 +476,23 @@ fn build(raw: RawModel, lines: &LazyLines) -> Result<Model, ModelFileError> {
             .map_err(|e| ModelFileError::from(unit_error(e, uline("inertia"))))?,
         None => mf * lf * lf,
     };
-    let tolerance = raw
-        .tolerance
-        .inertia_rounding
-        .map(|h| Tolerance::printed(h * inf));
+    let tolerance = match raw.tolerance.inertia_rounding {
+        None => None,
+        Some(h) => {
+            let si = h * inf;
+            if !(si.is_finite() && (0.0..=MAX_INERTIA_ROUNDING).contains(&si)) {
+                return Err(FileErrorDetail {
+                    line: lines.get().tolerance,
+                    field: Some("tolerance.inertia_rounding".into()),
+                    ..FileErrorDetail::new(FileErrorKind::Syntax(format!(
+                        "{h} (= {si:e} kg m^2) is not a rounding: it must be a finite number from 0 to {MAX_INERTIA_ROUNDING:e} kg m^2 (a larger one would turn the inertia rules off)"
+                    )))
+                }
+                .into());
+            }
+            Some(Tolerance::printed(si))
+        }
+    };
     let mut bodies = Vec::with_capacity(raw.body.len());
     for (index, rb) in raw.body.into_iter().enumerate() {
         let inertia = match rb.inertia {

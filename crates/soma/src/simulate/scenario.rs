@@ -8,14 +8,15 @@ use super::run::{Method, RunSettings};
 use super::system::{Driver, Setup, TimedLoad};
 use crate::anthropometry;
 use crate::dynamics::{AngleLimits, ExternalLoad, JointProperties, LoadFrame};
+use crate::io::read::{read_text, resolve_source, ReadError, Source, TEXT_CAP};
 use crate::model::file::line_of;
-use crate::model::{file::load_model, Model};
+use crate::model::Model;
 use crate::pose::{parse_pose, resolve_body, Pose};
 use crate::units;
 use nalgebra::Vector3;
 use serde::Deserialize;
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use thiserror::Error;
 
 /// A scenario that cannot be loaded: the file, the line where known, the key and the rule.
@@ -230,36 +231,50 @@ fn key_line(text: &str, key: &str) -> Option<usize> {
     None
 }
 
-/// Load a scenario by built-in name or path.
+/// Load a scenario by the one rule of [`resolve_source`]: `builtin:NAME` is a built-in only; a
+/// bare name is a regular file of that name if there is one, else the built-in of that name (a
+/// directory, e.g. a results folder `fall`, does not shadow the built-in `fall`).
 pub fn load_scenario(arg: &str) -> Result<Scenario, ScenarioError> {
-    let path = Path::new(arg);
-    if path.exists() {
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
-            file: Some(arg.to_string()),
-            line: None,
-            key: None,
-            message: format!("cannot read the file: {e}"),
-        })?;
-        return parse_scenario(&text, Some(arg), path.parent());
-    }
-    match BUILTIN_SCENARIOS
-        .iter()
-        .find(|b| b.name.eq_ignore_ascii_case(arg.trim()))
-    {
-        Some(b) => parse_scenario(b.text, Some(&format!("builtin:{}", b.name)), None),
-        None => Err(ScenarioError {
-            file: Some(arg.to_string()),
-            line: None,
-            key: None,
-            message: format!(
-                "no such file, and not a built-in scenario (built-ins: {})",
-                BUILTIN_SCENARIOS
-                    .iter()
-                    .map(|b| b.name)
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
-        }),
+    let builtin = |name: &str| {
+        BUILTIN_SCENARIOS
+            .iter()
+            .find(|b| b.name.eq_ignore_ascii_case(name.trim()))
+    };
+    let unknown = |file_checked: bool| ScenarioError {
+        file: Some(arg.to_string()),
+        line: None,
+        key: None,
+        message: format!(
+            "{}not a built-in scenario (built-ins: {})",
+            if file_checked {
+                "no such file, and "
+            } else {
+                ""
+            },
+            BUILTIN_SCENARIOS
+                .iter()
+                .map(|b| b.name)
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    };
+    match resolve_source(arg, None, |n| builtin(n).is_some()) {
+        Source::Builtin(name) => match builtin(name) {
+            Some(b) => parse_scenario(b.text, Some(&format!("builtin:{}", b.name)), None),
+            None => Err(unknown(false)),
+        },
+        Source::File(path) => {
+            let text = read_text(&path, TEXT_CAP).map_err(|e| match e {
+                ReadError::NotFound => unknown(true),
+                e => ScenarioError {
+                    file: Some(arg.to_string()),
+                    line: None,
+                    key: None,
+                    message: format!("cannot read the file: {e}"),
+                },
+            })?;
+            parse_scenario(&text, Some(arg), path.parent())
+        }
     }
 }
 
@@ -352,25 +367,8 @@ pub fn parse_scenario(
         .model
         .clone()
         .unwrap_or_else(|| anthropometry::DEFAULT_MODEL.to_string());
-    let model = match anthropometry::load_builtin(&model_arg) {
-        Some(r) => r.map_err(|e| fail("model", e.to_string()))?,
-        None => {
-            let p: PathBuf = match dir {
-                Some(d) if Path::new(&model_arg).is_relative() => d.join(&model_arg),
-                _ => PathBuf::from(&model_arg),
-            };
-            if !p.exists() {
-                return Err(fail(
-                    "model",
-                    format!(
-                        "'{model_arg}' is neither a built-in model nor a file ({})",
-                        p.display()
-                    ),
-                ));
-            }
-            load_model(&p).map_err(|e| fail("model", e.to_string()))?
-        }
-    };
+    let model =
+        anthropometry::load_named(&model_arg, dir).map_err(|e| fail("model", e.to_string()))?;
     let af = units::angle_factor(raw.units.as_deref().unwrap_or("deg"))
         .map_err(|e| fail("units", e.to_string()))?;
     let duration =

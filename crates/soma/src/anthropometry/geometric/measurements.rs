@@ -411,7 +411,7 @@ pub fn parse_measurements(
 /// Read and parse a measurement file (syntax from its name: [`MeasurementSyntax::from_path`]).
 pub fn load_measurements(path: &Path) -> Result<Measurements, MeasurementError> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path)
+    let text = crate::io::read::read_text(path, crate::io::read::TEXT_CAP)
         .map_err(|e| error(Some(&name), None, None, MeasurementRule::Io(e.to_string())))?;
     parse_measurements(&text, MeasurementSyntax::from_path(path), Some(&name))
 }
