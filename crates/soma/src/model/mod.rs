@@ -150,12 +150,38 @@ pub enum ModelRule {
         first: usize,
     },
     /// A landmark on a body that does not exist, with a bad position, or a repeated name.
-    #[error("landmark '{name}': {problem}")]
+    #[error("landmark {}: {problem}", escaped(.name))]
     Landmark {
         /// The landmark.
         name: String,
         /// What is wrong.
         problem: String,
+    },
+    /// A value beyond soma's physical bounds ([`MAX_MASS`], [`MAX_LENGTH`], [`MAX_INERTIA`]):
+    /// it would overflow the whole-body sums and the dynamics into infinities and NaNs.
+    #[error("{field} {value:e} {unit} is beyond the bound of {max:e} {unit} (rule: {rule})")]
+    OutOfRange {
+        /// The field, e.g. "mass", "origin x".
+        field: String,
+        /// The value, SI.
+        value: f64,
+        /// The bound, SI.
+        max: f64,
+        /// The SI unit.
+        unit: &'static str,
+        /// The rule, in words.
+        rule: &'static str,
+    },
+    /// A name that cannot be addressed or printed: a control character, the reserved `root`,
+    /// a `.` in a joint name (it would collide with a coordinate name `joint.alpha`).
+    #[error("{what} {} {problem}", escaped(.name))]
+    BadName {
+        /// "body name", "joint name", "landmark name", "model name".
+        what: &'static str,
+        /// The name as written.
+        name: String,
+        /// Why it is refused.
+        problem: &'static str,
     },
     /// Numbers not 1..=N in order.
     #[error(
@@ -167,6 +193,57 @@ pub enum ModelRule {
         /// The number expected.
         expected: usize,
     },
+}
+
+/// The largest body mass soma accepts, kg: far above any body segment (or a load carried), far
+/// below what overflows the sums over bodies.
+pub const MAX_MASS: f64 = 1e6;
+/// The largest magnitude soma accepts for a component of an origin ξk, a mass centre rk or a
+/// landmark position, m.
+pub const MAX_LENGTH: f64 = 1e3;
+/// The largest magnitude soma accepts for an entry of a central inertia, kg m^2
+/// ([`MAX_MASS`] times [`MAX_LENGTH`] squared).
+pub const MAX_INERTIA: f64 = MAX_MASS * MAX_LENGTH * MAX_LENGTH;
+
+/// A name in quotes with its control characters escaped (`\u{1b}`, `\0`), so that a message
+/// never carries them to a terminal raw.
+pub fn escaped(name: &str) -> String {
+    let mut s = String::from("'");
+    for c in name.chars() {
+        if c.is_control() {
+            s.extend(c.escape_debug());
+        } else {
+            s.push(c);
+        }
+    }
+    s.push('\'');
+    s
+}
+
+/// What a name names, for [`name_problem`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NameKind {
+    /// A body: addressed by pose and scenario keys, so `root` is reserved.
+    Body,
+    /// A joint: addressed, and the prefix of its coordinate names (`left_elbow.beta`).
+    Joint,
+    /// Any other name (model, landmark, contact sphere): printable text.
+    Other,
+}
+
+/// Why a name is refused, if it is: control characters anywhere; for a body or joint, the
+/// reserved `root`; for a joint (the prefix of coordinate names `joint.alpha`), a `.`, so that
+/// no joint name collides with a coordinate name.
+pub fn name_problem(name: &str, kind: NameKind) -> Option<&'static str> {
+    if name.chars().any(char::is_control) {
+        Some("contains a control character (rule: names are printable text)")
+    } else if kind != NameKind::Other && name.trim().eq_ignore_ascii_case("root") {
+        Some("is reserved: `root` names the root's translation (root.x, root.y, root.z)")
+    } else if kind == NameKind::Joint && name.contains('.') {
+        Some("contains '.', which separates a joint from its coordinate (left_elbow.beta)")
+    } else {
+        None
+    }
 }
 
 /// A model that cannot be built: the body and the rule.
@@ -235,12 +312,36 @@ pub struct ModelInfo {
     pub root: RootJoint,
 }
 
+/// A vector component beyond [`MAX_LENGTH`].
+fn length_out_of_range(field: &str, v: &Vector3<f64>) -> Option<ModelRule> {
+    let (i, x) = v.iter().enumerate().find(|(_, x)| x.abs() > MAX_LENGTH)?;
+    Some(ModelRule::OutOfRange {
+        field: format!("{field} {}", ["x", "y", "z"][i]),
+        value: *x,
+        max: MAX_LENGTH,
+        unit: "m",
+        rule: "every component of a position in a body is at most MAX_LENGTH in magnitude",
+    })
+}
+
 impl Model {
     /// Build and validate a model. Bodies must be numbered 1..=N in order, each with a
     /// lower-numbered lower body, a positive mass, finite vectors, a unique name and a physical
     /// central inertia (within `info.tolerance`, default exact). Inertias are symmetrised.
     pub fn new(info: ModelInfo, mut bodies: Vec<Body>) -> Result<Model, BuildError> {
         let tol = info.tolerance.unwrap_or(Tolerance::EXACT);
+        if let Some(problem) = name_problem(&info.name, NameKind::Other) {
+            return Err(BuildError {
+                body: None,
+                name: None,
+                field: Some("name"),
+                rule: ModelRule::BadName {
+                    what: "model name",
+                    name: info.name.clone(),
+                    problem,
+                },
+            });
+        }
         let err = |b: &Body, field: Option<&'static str>, rule: ModelRule| BuildError {
             body: Some(b.number),
             name: Some(b.name.clone()),
@@ -262,6 +363,17 @@ impl Model {
             if b.name.trim().is_empty() {
                 return Err(err(b, Some("name"), ModelRule::EmptyName));
             }
+            if let Some(problem) = name_problem(&b.name, NameKind::Body) {
+                return Err(err(
+                    b,
+                    Some("name"),
+                    ModelRule::BadName {
+                        what: "body name",
+                        name: b.name.clone(),
+                        problem,
+                    },
+                ));
+            }
             if let Some(first) = bodies[..i]
                 .iter()
                 .find(|o| o.name.trim().eq_ignore_ascii_case(b.name.trim()))
@@ -277,7 +389,20 @@ impl Model {
             }
             if b.joint.trim().is_empty() {
                 // derived below
-            } else if let Some(first) = bodies[..i].iter().find(|o| o.joint == b.joint) {
+            } else if let Some(problem) = name_problem(&b.joint, NameKind::Joint) {
+                return Err(err(
+                    b,
+                    Some("joint"),
+                    ModelRule::BadName {
+                        what: "joint name",
+                        name: b.joint.clone(),
+                        problem,
+                    },
+                ));
+            } else if let Some(first) = bodies[..i]
+                .iter()
+                .find(|o| o.joint.eq_ignore_ascii_case(&b.joint))
+            {
                 return Err(err(
                     b,
                     Some("joint"),
@@ -287,8 +412,21 @@ impl Model {
                     },
                 ));
             }
-            if !crate::inertia::is_positive_finite(b.mass) {
+            if b.mass.is_nan() || b.mass <= 0.0 {
                 return Err(err(b, Some("mass"), ModelRule::Mass(b.mass)));
+            }
+            if b.mass > MAX_MASS {
+                return Err(err(
+                    b,
+                    Some("mass"),
+                    ModelRule::OutOfRange {
+                        field: "mass".into(),
+                        value: b.mass,
+                        max: MAX_MASS,
+                        unit: "kg",
+                        rule: "a segment's mass is at most MAX_MASS",
+                    },
+                ));
             }
             for (field, v) in [("origin", &b.p_OjOk_J), ("mass_center", &b.p_OkGk_K)] {
                 if v.iter().any(|x| !x.is_finite()) {
@@ -300,6 +438,22 @@ impl Model {
                         },
                     ));
                 }
+                if let Some(rule) = length_out_of_range(field, v) {
+                    return Err(err(b, Some(field), rule));
+                }
+            }
+            if let Some(x) = b.I_Gk_K.matrix.iter().find(|x| x.abs() > MAX_INERTIA) {
+                return Err(err(
+                    b,
+                    Some("inertia"),
+                    ModelRule::OutOfRange {
+                        field: "inertia entry".into(),
+                        value: *x,
+                        max: MAX_INERTIA,
+                        unit: "kg m^2",
+                        rule: "every inertia entry is at most MAX_MASS MAX_LENGTH^2 in magnitude",
+                    },
+                ));
             }
             match b.I_Gk_K.check(tol) {
                 Ok(ws) => warnings.extend(ws.into_iter().map(|w| ModelWarning {
@@ -329,7 +483,10 @@ impl Model {
         for i in 0..bodies.len() {
             if bodies[i].joint.trim().is_empty() {
                 let mut name = joint_name_from(&bodies[i].name);
-                if name.is_empty() || bodies.iter().any(|o| o.joint == name) {
+                if name.is_empty()
+                    || name_problem(&name, NameKind::Joint).is_some()
+                    || bodies.iter().any(|o| o.joint.eq_ignore_ascii_case(&name))
+                {
                     name = format!("joint{}", bodies[i].number);
                 }
                 bodies[i].joint = name;
@@ -341,6 +498,10 @@ impl Model {
                 Some(format!("body {} does not exist", l.body))
             } else if l.p_OkP_K.iter().any(|x| !x.is_finite()) {
                 Some("position is not finite".to_string())
+            } else if let Some(r) = length_out_of_range("position", &l.p_OkP_K) {
+                Some(r.to_string())
+            } else if let Some(problem) = name_problem(&l.name, NameKind::Other) {
+                Some(format!("the name {problem}"))
             } else if info.landmarks[..i].iter().any(|o| o.name == l.name) {
                 Some("the name is used twice".to_string())
             } else {
