@@ -30,13 +30,14 @@
 use crate::dynamics::{ExternalLoad, LoadFrame};
 use crate::kinematics::{coordinate_names, Configuration};
 use crate::model::file::Syntax;
-use crate::model::file::{col_of, line_of};
+use crate::model::file::{col_of, line_of, LineIndex};
 use crate::model::Model;
 use crate::units::{self, UnitError};
 use nalgebra::Vector3;
 use serde::de::{Deserializer, IgnoredAny, MapAccess, Visitor};
 use serde::Deserialize;
 use std::collections::BTreeMap;
+use std::collections::HashMap;
 use std::fmt;
 use std::marker::PhantomData;
 use std::path::Path;
@@ -280,8 +281,9 @@ struct RawLoad {
 #[derive(Default)]
 struct Lines {
     top: BTreeMap<String, usize>,
-    /// section -> entry lines in file order (key, line).
-    entries: BTreeMap<String, Vec<(String, usize)>>,
+    /// section -> key -> the lines of its entries in file order (JSON may repeat a key). A map,
+    /// so that locating every key of a large file is linear, not quadratic.
+    entries: BTreeMap<String, HashMap<String, Vec<usize>>>,
 }
 
 impl Lines {
@@ -293,8 +295,9 @@ impl Lines {
     fn entry(&self, section: &str, nth: usize, key: &str) -> Option<usize> {
         self.entries
             .get(section)
-            .and_then(|v| v.iter().filter(|(k, _)| k == key).nth(nth))
-            .map(|(_, l)| *l)
+            .and_then(|m| m.get(key))
+            .and_then(|v| v.get(nth))
+            .copied()
             .or_else(|| self.top(section))
     }
 }
@@ -316,10 +319,11 @@ fn toml_lines(text: &str) -> Lines {
         joint_moments: SpanMap,
     }
     let mut lines = Lines::default();
+    let index = LineIndex::new(text);
     if let Ok(top) = toml::from_str::<SpanMap>(text) {
         lines.top = top
             .iter()
-            .map(|(k, v)| (k.clone(), line_of(text, v.span().start)))
+            .map(|(k, v)| (k.clone(), index.line(v.span().start)))
             .collect();
     }
     if let Ok(p) = toml::from_str::<Probe>(text) {
@@ -330,13 +334,12 @@ fn toml_lines(text: &str) -> Lines {
             ("speed_rates", &p.speed_rates),
             ("joint_moments", &p.joint_moments),
         ] {
-            // TOML has no repeated keys (and serde sees its tables sorted by key); keep file order.
-            let mut v: Vec<(String, usize)> =
-                m.iter().map(|(k, s)| (k.clone(), s.span().start)).collect();
-            v.sort_by_key(|e| e.1);
+            // TOML has no repeated keys: one line per key.
             lines.entries.insert(
                 name.to_string(),
-                v.into_iter().map(|(k, o)| (k, line_of(text, o))).collect(),
+                m.iter()
+                    .map(|(k, s)| (k.clone(), vec![index.line(s.span().start)]))
+                    .collect(),
             );
         }
     }
@@ -360,6 +363,8 @@ fn json_key(text: &str, key: &str, from: usize) -> Option<usize> {
 /// JSON has no spans in serde: find the keys in the text (exact spelling, no escapes).
 fn json_lines(text: &str, raw: &RawPose) -> Lines {
     let mut lines = Lines::default();
+    let index = LineIndex::new(text);
+    let line_of = |_: &str, o: usize| index.line(o);
     for k in [
         "format",
         "units",
@@ -403,11 +408,11 @@ fn json_lines(text: &str, raw: &RawPose) -> Lines {
         let Some(mut from) = json_key(text, name, 0) else {
             continue;
         };
-        let mut v = Vec::new();
+        let mut v: HashMap<String, Vec<usize>> = HashMap::new();
         for k in ks {
             match json_key(text, &k, from) {
                 Some(o) => {
-                    v.push((k, line_of(text, o)));
+                    v.entry(k).or_default().push(line_of(text, o));
                     from = o;
                 }
                 None => break,
@@ -595,6 +600,13 @@ impl Slots {
     }
 }
 
+/// How many times `key` came before in its section (0 the first time), counting this one.
+fn occurrence<'a>(count: &mut HashMap<&'a str, usize>, key: &'a str) -> usize {
+    let c = count.entry(key).or_insert(0);
+    *c += 1;
+    *c - 1
+}
+
 /// Resolve a section of body-keyed triplets into `out` (body k at 3k..3k+3), each value
 /// multiplied by `factor`, refusing a body already set. A state file's body-keyed sections
 /// (joint moments, speed rates) can use this.
@@ -607,9 +619,10 @@ fn body_triplets(
     factor: f64,
     out: &mut Slots,
 ) -> Result<(), PoseError> {
-    for (i, (key, values)) in entries.0.iter().enumerate() {
+    let mut count: HashMap<&str, usize> = HashMap::new();
+    for (key, values) in &entries.0 {
         let p = path(section, key);
-        let nth = entries.0[..i].iter().filter(|(k, _)| k == key).count();
+        let nth = occurrence(&mut count, key);
         let line = lines.entry(section, nth, key);
         let k = resolve_body(model, key).map_err(|e| at(p.clone(), line, e))?;
         check_list(values, 3, what).map_err(|e| at(p.clone(), line, e))?;
@@ -756,6 +769,21 @@ fn build(model: &Model, raw: &RawPose, lines: &Lines) -> Result<Pose, PoseError>
     } else {
         None
     };
+    // Checked whether or not the file gives joint moments: an unknown value is a mistake either way.
+    let in_body = match raw.joint_moment_frame.as_deref().unwrap_or("lower_body") {
+        "lower_body" | "lower" => false,
+        "body" => true,
+        other => {
+            return Err(at(
+                "joint_moment_frame".into(),
+                lines.top("joint_moment_frame"),
+                PoseErrorKind::Frame {
+                    name: other.into(),
+                    expected: "\"lower_body\" or \"body\"",
+                },
+            ))
+        }
+    };
     let tau =
         if raw.root_force.is_some() || raw.root_moment.is_some() || raw.joint_moments.is_some() {
             let mut t = Slots::new(n);
@@ -776,21 +804,6 @@ fn build(model: &Model, raw: &RawPose, lines: &Lines) -> Result<Pose, PoseError>
                 t.seen[3..6].fill(Some("root_moment".into()));
             }
             if let Some(e) = &raw.joint_moments {
-                let frame = raw.joint_moment_frame.as_deref().unwrap_or("lower_body");
-                let in_body = match frame {
-                    "lower_body" | "lower" => false,
-                    "body" => true,
-                    other => {
-                        return Err(at(
-                            "joint_moment_frame".into(),
-                            lines.top("joint_moment_frame"),
-                            PoseErrorKind::Frame {
-                                name: other.into(),
-                                expected: "\"lower_body\" or \"body\"",
-                            },
-                        ))
-                    }
-                };
                 let mut moments = Slots::new(n);
                 body_triplets(
                     model,
@@ -884,9 +897,10 @@ fn coordinates(
     q: &mut Slots,
 ) -> Result<(), PoseError> {
     let names = coordinate_names(model);
-    for (i, (key, value)) in entries.0.iter().enumerate() {
+    let mut count: HashMap<&str, usize> = HashMap::new();
+    for (key, value) in &entries.0 {
         let p = path("coordinates", key);
-        let nth = entries.0[..i].iter().filter(|(k, _)| k == key).count();
+        let nth = occurrence(&mut count, key);
         let line = lines.entry("coordinates", nth, key);
         let err = |e| at(p.clone(), line, e);
         let unknown = |reason: String| {
@@ -1057,6 +1071,47 @@ coordinates = { "left_elbow.beta" = 0.5, "root.z" = 1.0, "upper left arm.alpha" 
 
     fn err_toml(text: &str) -> PoseError {
         toml(text).unwrap_err()
+    }
+
+    /// 100 000 keys: the quadratic reader (a scan of the text per key) took over 20 s; the
+    /// linear one takes a fraction of a second. The bound is far from both.
+    #[test]
+    fn pose_with_100000_keys_reports_its_first_key_quickly() {
+        let n = 100_000;
+        let mut toml_text = String::from("[angles]\na_nobody = [0, 0, 0]\n");
+        let mut json_text = String::from("{\"angles\": {\"a_nobody\": [0, 0, 0]");
+        for i in 0..n {
+            toml_text.push_str(&format!("k{i} = [0, 0, 0]\n"));
+            json_text.push_str(&format!(",\n\"k{i}\": [0, 0, 0]"));
+        }
+        json_text.push_str("}}");
+        for (text, syntax) in [(&toml_text, Syntax::Toml), (&json_text, Syntax::Json)] {
+            let start = std::time::Instant::now();
+            let e = parse_pose(&male(), text, syntax, Some("big")).unwrap_err();
+            let took = start.elapsed();
+            assert!(
+                matches!(&e.kind, PoseErrorKind::UnknownBody { key, .. } if key == "a_nobody"),
+                "{e}"
+            );
+            assert_eq!(
+                e.line,
+                Some(if syntax == Syntax::Toml { 2 } else { 1 }),
+                "{e}"
+            );
+            assert!(took.as_secs_f64() < 5.0, "{syntax:?}: {took:?}");
+        }
+    }
+
+    #[test]
+    fn joint_moment_frame_sideways_is_an_error_without_joint_moments() {
+        let e = err_toml("joint_moment_frame = \"sideways\"\n");
+        assert!(
+            matches!(&e.kind, PoseErrorKind::Frame { name, .. } if name == "sideways"),
+            "{e}"
+        );
+        assert_eq!(e.key.as_deref(), Some("joint_moment_frame"));
+        assert_eq!(e.line, Some(1));
+        assert!(toml("joint_moment_frame = \"body\"\n").is_ok());
     }
 
     #[test]

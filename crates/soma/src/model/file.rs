@@ -297,6 +297,35 @@ pub(crate) fn line_of(text: &str, offset: usize) -> usize {
         + 1
 }
 
+/// The line starts of a text, for many [`line_of`] lookups in one pass: each lookup is a
+/// binary search, so locating every key of a large file stays linear-logarithmic (a scan from
+/// the start per key is quadratic).
+pub(crate) struct LineIndex {
+    /// Byte offsets of the newlines, ascending.
+    newlines: Vec<usize>,
+    len: usize,
+}
+
+impl LineIndex {
+    pub(crate) fn new(text: &str) -> LineIndex {
+        LineIndex {
+            newlines: text
+                .bytes()
+                .enumerate()
+                .filter(|(_, b)| *b == b'\n')
+                .map(|(i, _)| i)
+                .collect(),
+            len: text.len(),
+        }
+    }
+
+    /// The 1-based line of a byte offset (as [`line_of`]).
+    pub(crate) fn line(&self, offset: usize) -> usize {
+        let o = offset.min(self.len);
+        self.newlines.partition_point(|&n| n < o) + 1
+    }
+}
+
 /// The 1-based column of a byte offset in a text.
 pub(crate) fn col_of(text: &str, offset: usize) -> usize {
     let o = offset.min(text.len());
@@ -316,6 +345,8 @@ fn toml_lines(text: &str) -> Lines {
     let Ok(p) = toml::from_str::<Probe>(text) else {
         return Lines::default();
     };
+    let index = LineIndex::new(text);
+    let line_of = |_: &str, o: usize| index.line(o);
     Lines {
         tolerance: p
             .tolerance
@@ -369,6 +400,8 @@ fn body_at(text: &str, offset: usize) -> Option<usize> {
 fn json_lines(text: &str, count: usize) -> Lines {
     let mut bodies = Vec::new();
     let mut from = 0;
+    let index = LineIndex::new(text);
+    let line_of = |_: &str, o: usize| index.line(o);
     for _ in 0..count {
         let Some(i) = text[from..].find("\"number\"") else {
             break;

@@ -10,7 +10,7 @@ use crate::anthropometry;
 use crate::dynamics::{AngleLimits, ExternalLoad, JointProperties, LoadFrame};
 use crate::io::read::{read_text, resolve_source, ReadError, Source, TEXT_CAP};
 use crate::model::file::line_of;
-use crate::model::Model;
+use crate::model::{escaped, name_problem, Model, NameKind};
 use crate::pose::{parse_pose, resolve_body, Pose};
 use crate::units;
 use nalgebra::Vector3;
@@ -570,6 +570,30 @@ pub fn parse_scenario(
             let center = triple(&s.center, &key, "centre in the body's frame, m")
                 .map_err(|m| fail(&key, m))?;
             let radius = positive(Some(s.radius), 0.0, "radius").map_err(|m| fail(&key, m))?;
+            if let Some(problem) = name_problem(&s.name, NameKind::Other) {
+                return Err(fail(
+                    &key,
+                    format!("sphere name {} {problem}", escaped(&s.name)),
+                ));
+            }
+            // The name heads the sphere's columns in contacts.csv: one name, one sphere.
+            if let Some(first) = contacts.iter().find(|o| o.name == s.name) {
+                return Err(fail(
+                    &key,
+                    format!(
+                        "the sphere name {} is used twice (also by a sphere on body {}{}); rule: contact sphere names are unique",
+                        escaped(&s.name),
+                        first.body,
+                        if c.spheres.as_deref() == Some("default")
+                            && default_spheres(&model).iter().any(|d| d.name == s.name)
+                        {
+                            ", one of the default spheres"
+                        } else {
+                            ""
+                        }
+                    ),
+                ));
+            }
             contacts.push(ContactSphere {
                 name: s.name.clone(),
                 body,
@@ -684,4 +708,95 @@ fn joint_props(r: &RawJoint, af: f64) -> Result<JointProperties, String> {
         p.limits = Some(lim);
     }
     Ok(p)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TWO_SPHERES: &str = r#"
+name = "spheres"
+duration = 0.1
+[contact]
+[[contact.sphere]]
+name = "heel"
+body = "1"
+center = [0, 0, 0]
+radius = 0.05
+[[contact.sphere]]
+name = "heel"
+body = "2"
+center = [0, 0, 0]
+radius = 0.05
+"#;
+
+    #[test]
+    fn duplicate_contact_sphere_names_are_an_error() {
+        let e = parse_scenario(TWO_SPHERES, Some("s.toml"), None).unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("contact.sphere[1]"));
+        assert!(e.message.contains("'heel' is used twice"), "{e}");
+        let ok = TWO_SPHERES.replacen(
+            "name = \"heel\"\nbody = \"2\"",
+            "name = \"toe\"\nbody = \"2\"",
+            1,
+        );
+        assert_eq!(
+            parse_scenario(&ok, None, None)
+                .unwrap()
+                .setup
+                .contacts
+                .len(),
+            2
+        );
+    }
+
+    #[test]
+    fn contact_sphere_named_like_a_default_sphere_is_an_error() {
+        let m = anthropometry::load_builtin(anthropometry::DEFAULT_MODEL)
+            .unwrap()
+            .unwrap();
+        let taken = default_spheres(&m)[0].name.clone();
+        let text = format!(
+            "name = \"x\"\nduration = 0.1\n[contact]\nspheres = \"default\"\n[[contact.sphere]]\nname = \"{taken}\"\nbody = \"1\"\ncenter = [0, 0, 0]\nradius = 0.05\n"
+        );
+        let e = parse_scenario(&text, None, None).unwrap_err();
+        assert!(e.message.contains("one of the default spheres"), "{e}");
+    }
+
+    #[test]
+    fn control_characters_in_sphere_names_are_an_error() {
+        let text = TWO_SPHERES.replacen("name = \"heel\"", "name = \"he\\u001bel\"", 1);
+        let e = parse_scenario(&text, None, None).unwrap_err();
+        assert!(e.message.contains("control character"), "{e}");
+        assert!(!e.message.chars().any(char::is_control), "{e:?}");
+    }
+
+    #[test]
+    fn builtin_prefix_names_a_builtin_scenario() {
+        let s = load_scenario("builtin:fall").unwrap();
+        assert_eq!(
+            s.name,
+            parse_scenario(BUILTIN_SCENARIOS[0].text, None, None)
+                .unwrap()
+                .name
+        );
+        let e = load_scenario("builtin:nothing").unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("builtin:nothing: not a built-in scenario (built-ins: fall,"),
+            "{e}"
+        );
+        let e = load_scenario("no/such/scenario.toml").unwrap_err();
+        assert!(
+            e.to_string().contains("no such file, and not a built-in"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn scenario_model_builtin_prefix_is_accepted() {
+        let text = "name = \"x\"\nduration = 0.1\nmodel = \"builtin:huston-female-50\"\n";
+        let s = parse_scenario(text, None, None).unwrap();
+        assert_eq!(s.model.name(), "huston-female-50");
+    }
 }
