@@ -22,6 +22,79 @@ fn rows(m: &DMatrix<f64>) -> Value {
     )
 }
 
+/// A number as written in a file: `1e308`, `9.81`, `0`.
+fn short(x: f64) -> String {
+    if x != 0.0 && !(1e-3..1e6).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// The state's input of largest magnitude (gravity, a speed, a speed rate, a generalized
+/// force, an external force or couple), for the message when a result is not finite.
+fn largest_input(model: &Model, pose: &Pose) -> String {
+    let g = pose.gravity;
+    let mut best = (
+        g.amax(),
+        format!(
+            "gravity [{}, {}, {}] m/s^2",
+            short(g.x),
+            short(g.y),
+            short(g.z)
+        ),
+    );
+    let names = coordinate_names(model);
+    let mut consider = |v: f64, what: String| {
+        if !(v.abs() <= best.0) {
+            best = (v.abs(), what);
+        }
+    };
+    for (list, what, unit) in [
+        (&pose.speeds, "speed", "(m/s or rad/s)"),
+        (&pose.speed_rates, "speed rate", "(m/s^2 or rad/s^2)"),
+        (&pose.tau, "generalized force", "(N or N m)"),
+    ] {
+        if let Some(v) = list {
+            for (l, x) in v.iter().enumerate() {
+                consider(*x, format!("{what} {} = {} {unit}", names[l], short(*x)));
+            }
+        }
+    }
+    for (i, l) in pose.external.iter().enumerate() {
+        consider(
+            l.force.amax(),
+            format!(
+                "external_forces[{i}] force, up to {} N",
+                short(l.force.amax())
+            ),
+        );
+        consider(
+            l.moment.amax(),
+            format!(
+                "external_forces[{i}] moment, up to {} N m",
+                short(l.moment.amax())
+            ),
+        );
+    }
+    best.1
+}
+
+/// An error if any of `values` is not finite: the results overflowed double precision; the
+/// message names the state's largest input.
+fn ensure_finite(model: &Model, pose: &Pose, what: &str, values: &[f64]) -> Result<(), CliError> {
+    let names = coordinate_names(model);
+    match values.iter().position(|x| !x.is_finite()) {
+        None => Ok(()),
+        Some(l) => Err(CliError(format!(
+            "the state gives non-finite {what} ({} = {}): its inputs overflow double precision; the largest is {}",
+            names.get(l).map(String::as_str).unwrap_or("?"),
+            values[l],
+            largest_input(model, pose)
+        ))),
+    }
+}
+
 /// `soma dynamics`: M, f and ẏ (the equations of motion M ẏ = f at the state), and each body's
 /// accelerations.
 pub fn dynamics(
@@ -47,9 +120,12 @@ pub fn dynamics(
     let f: Vec<f64> = (0..dof)
         .map(|l| tau.get(l).copied().unwrap_or(0.0) - c[l])
         .collect();
+    // Before the factorization: a NaN there would read as a singular mass matrix.
+    ensure_finite(model, pose, "forces f", &f)?;
     let mass = mass_matrix_crba(model, cfg, &mut ws)?.clone();
     let ydot_crba = forward_dynamics_crba(model, cfg, y, &forces, &mut ws)?.to_vec();
     let ydot = forward_dynamics_aba(model, cfg, y, &forces, &mut ws)?.to_vec();
+    ensure_finite(model, pose, "accelerations", &ydot)?;
     let agreement = ydot
         .iter()
         .zip(&ydot_crba)
@@ -182,6 +258,7 @@ pub fn inverse(model: &Model, pose: &Pose, file: &str, format: Format) -> Result
     };
     let mut ws = Workspace::new(model);
     let tau = inverse_dynamics(model, &pose.configuration, y, ydot, &forces, &mut ws)?.to_vec();
+    ensure_finite(model, pose, "joint moments", &tau)?;
     let t3 = |k: usize| nalgebra::Vector3::new(tau[3 * k], tau[3 * k + 1], tau[3 * k + 2]);
     if format == Format::Json {
         let joints: Vec<Value> = model

@@ -470,8 +470,23 @@ pub fn principal(e: [f64; 6], format: Format) -> Result<String, CliError> {
         )));
     }
     let i = Inertia::from_elements(e[0], e[1], e[2], e[3], e[4], e[5]);
-    let p = i.principal()?;
+    let input = || {
+        format!(
+            "matrix elements I11 {:?}, I22 {:?}, I33 {:?}, I12 {:?}, I13 {:?}, I23 {:?}",
+            e[0], e[1], e[2], e[3], e[4], e[5]
+        )
+    };
+    let p = i
+        .principal()
+        .map_err(|err| CliError(format!("{}: {err}", input())))?;
     let inv = i.invariants();
+    if let Some(k) = inv.iter().position(|x| !x.is_finite()) {
+        return Err(CliError(format!(
+            "{}: the invariant {} is not finite: the entries overflow double precision",
+            input(),
+            ["I_I", "I_II", "I_III"][k]
+        )));
+    }
     let validity = match i.check(Tolerance::EXACT) {
         Ok(w) if w.is_empty() => "a physical inertia".to_string(),
         Ok(w) => w

@@ -32,6 +32,11 @@ pub enum InertiaError {
     /// The triangle inequality on the principal moments fails beyond the tolerance.
     #[error("inertia violates the triangle inequality: I1 + I2 = {sum} < I3 = {largest} (rule: each principal moment is at most the sum of the other two)")]
     Triangle { sum: f64, largest: f64 },
+    /// Finite entries so large that the principal moments overflow double precision.
+    #[error(
+        "the principal moments are not finite: entries up to {scale:e} overflow double precision"
+    )]
+    Overflow { scale: f64 },
     /// A mass is negative, zero where it must be positive, or not finite.
     #[error("mass {mass} is not a positive finite number")]
     BadMass { mass: f64 },
@@ -354,6 +359,11 @@ impl Inertia {
             let b = orthonormal_sign((b0 - a * a.dot(&b0)).normalize());
             (right_handed(a, b), 1)
         };
+        if moments.iter().chain(axes.iter()).any(|x| !x.is_finite()) {
+            return Err(InertiaError::Overflow {
+                scale: self.matrix.abs().max(),
+            });
+        }
         Ok(Principal {
             moments,
             axes,
