@@ -113,7 +113,7 @@ pub fn run(
     let kind: TableKind = table.parse()?;
     let g = generate(kind, sex, Subject { stature, mass })?;
     for w in &g.warnings {
-        eprintln!("soma: warning: {w}");
+        eprintln!("soma: warning: {}", crate::printable(&w.to_string()));
     }
     let text = generated_toml(&g);
     let Some(path) = output else {

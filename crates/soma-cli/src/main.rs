@@ -556,6 +556,20 @@ fn run(command: Command) -> Result<(String, u8), CliError> {
     text.map(|t| (t, 0))
 }
 
+/// A message with its control characters escaped (`\0`, `\u{1b}`), so that a name or file
+/// name with NUL or ESC in it never reaches the terminal raw. Line breaks stay.
+pub fn printable(msg: &str) -> String {
+    let mut out = String::with_capacity(msg.len());
+    for c in msg.chars() {
+        if c.is_control() && c != '\n' {
+            out.extend(c.escape_debug());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli.command) {
@@ -568,7 +582,7 @@ fn main() -> ExitCode {
             ExitCode::from(code)
         }
         Err(CliError(msg)) => {
-            eprintln!("soma: error: {msg}");
+            eprintln!("soma: error: {}", printable(&msg));
             ExitCode::from(1)
         }
     }

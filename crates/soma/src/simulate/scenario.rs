@@ -8,7 +8,7 @@ use super::run::{Method, RunSettings};
 use super::system::{Driver, Setup, TimedLoad};
 use crate::anthropometry;
 use crate::dynamics::{AngleLimits, ExternalLoad, JointProperties, LoadFrame};
-use crate::io::read::{read_text, resolve_source, ReadError, Source, TEXT_CAP};
+use crate::io::read::{read_text, resolve_source, ReadError, Source, BUILTIN_PREFIX, TEXT_CAP};
 use crate::model::file::line_of;
 use crate::model::{escaped, name_problem, Model, NameKind};
 use crate::pose::{parse_pose, resolve_body, Pose};
@@ -260,7 +260,7 @@ pub fn load_scenario(arg: &str) -> Result<Scenario, ScenarioError> {
     };
     match resolve_source(arg, None, |n| builtin(n).is_some()) {
         Source::Builtin(name) => match builtin(name) {
-            Some(b) => parse_scenario(b.text, Some(&format!("builtin:{}", b.name)), None),
+            Some(b) => parse_scenario(b.text, Some(&format!("{BUILTIN_PREFIX}{}", b.name)), None),
             None => Err(unknown(false)),
         },
         Source::File(path) => {
@@ -367,6 +367,13 @@ pub fn parse_scenario(
         .model
         .clone()
         .unwrap_or_else(|| anthropometry::DEFAULT_MODEL.to_string());
+    // A built-in scenario's model is a built-in, whatever files the current folder holds.
+    let model_arg = match file {
+        Some(f) if f.starts_with(BUILTIN_PREFIX) && !model_arg.starts_with(BUILTIN_PREFIX) => {
+            format!("{BUILTIN_PREFIX}{model_arg}")
+        }
+        _ => model_arg,
+    };
     let model =
         anthropometry::load_named(&model_arg, dir).map_err(|e| fail("model", e.to_string()))?;
     let af = units::angle_factor(raw.units.as_deref().unwrap_or("deg"))
