@@ -541,7 +541,7 @@ fn bad_values_are_rejected_with_the_key() {
         &format!("{MINIMAL}model = \"no-such-model\"\n"),
         "model",
         3,
-        "neither a built-in model nor a file",
+        "no such file, and not a built-in model",
     );
 }
 
