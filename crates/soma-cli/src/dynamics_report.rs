@@ -46,7 +46,7 @@ fn largest_input(model: &Model, pose: &Pose) -> String {
     );
     let names = coordinate_names(model);
     let mut consider = |v: f64, what: String| {
-        if !(v.abs() <= best.0) {
+        if v.is_nan() || v.abs() > best.0 {
             best = (v.abs(), what);
         }
     };

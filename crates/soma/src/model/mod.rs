@@ -159,18 +159,16 @@ pub enum ModelRule {
     },
     /// A value beyond soma's physical bounds ([`MAX_MASS`], [`MAX_LENGTH`], [`MAX_INERTIA`]):
     /// it would overflow the whole-body sums and the dynamics into infinities and NaNs.
-    #[error("{field} {value:e} {unit} is beyond the bound of {max:e} {unit} (rule: {rule})")]
+    #[error("{field} {value:e} {unit} is beyond the bound of {max:e} {unit} (rule: masses up to 1e6 kg, positions in a body up to 1e3 m, inertia entries up to 1e12 kg m^2)")]
     OutOfRange {
         /// The field, e.g. "mass", "origin x".
-        field: String,
+        field: &'static str,
         /// The value, SI.
         value: f64,
         /// The bound, SI.
         max: f64,
         /// The SI unit.
         unit: &'static str,
-        /// The rule, in words.
-        rule: &'static str,
     },
     /// A name that cannot be addressed or printed: a control character, the reserved `root`,
     /// a `.` in a joint name (it would collide with a coordinate name `joint.alpha`).
@@ -181,7 +179,7 @@ pub enum ModelRule {
         /// The name as written.
         name: String,
         /// Why it is refused.
-        problem: &'static str,
+        problem: NameProblem,
     },
     /// Numbers not 1..=N in order.
     #[error(
@@ -231,16 +229,30 @@ pub enum NameKind {
     Other,
 }
 
+/// Why a name is refused.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Error)]
+pub enum NameProblem {
+    /// A control character (NUL, ESC, ...).
+    #[error("contains a control character (rule: names are printable text)")]
+    Control,
+    /// `root`, any case.
+    #[error("is reserved: `root` names the root's translation (root.x, root.y, root.z)")]
+    Root,
+    /// A `.` in a joint name.
+    #[error("contains '.', which separates a joint from its coordinate (left_elbow.beta)")]
+    Dot,
+}
+
 /// Why a name is refused, if it is: control characters anywhere; for a body or joint, the
 /// reserved `root`; for a joint (the prefix of coordinate names `joint.alpha`), a `.`, so that
 /// no joint name collides with a coordinate name.
-pub fn name_problem(name: &str, kind: NameKind) -> Option<&'static str> {
+pub fn name_problem(name: &str, kind: NameKind) -> Option<NameProblem> {
     if name.chars().any(char::is_control) {
-        Some("contains a control character (rule: names are printable text)")
+        Some(NameProblem::Control)
     } else if kind != NameKind::Other && name.trim().eq_ignore_ascii_case("root") {
-        Some("is reserved: `root` names the root's translation (root.x, root.y, root.z)")
+        Some(NameProblem::Root)
     } else if kind == NameKind::Joint && name.contains('.') {
-        Some("contains '.', which separates a joint from its coordinate (left_elbow.beta)")
+        Some(NameProblem::Dot)
     } else {
         None
     }
@@ -315,12 +327,16 @@ pub struct ModelInfo {
 /// A vector component beyond [`MAX_LENGTH`].
 fn length_out_of_range(field: &str, v: &Vector3<f64>) -> Option<ModelRule> {
     let (i, x) = v.iter().enumerate().find(|(_, x)| x.abs() > MAX_LENGTH)?;
+    let names: [&'static str; 3] = match field {
+        "origin" => ["origin x", "origin y", "origin z"],
+        "mass_center" => ["mass_center x", "mass_center y", "mass_center z"],
+        _ => ["position x", "position y", "position z"],
+    };
     Some(ModelRule::OutOfRange {
-        field: format!("{field} {}", ["x", "y", "z"][i]),
+        field: names[i],
         value: *x,
         max: MAX_LENGTH,
         unit: "m",
-        rule: "every component of a position in a body is at most MAX_LENGTH in magnitude",
     })
 }
 
@@ -420,11 +436,10 @@ impl Model {
                     b,
                     Some("mass"),
                     ModelRule::OutOfRange {
-                        field: "mass".into(),
+                        field: "mass",
                         value: b.mass,
                         max: MAX_MASS,
                         unit: "kg",
-                        rule: "a segment's mass is at most MAX_MASS",
                     },
                 ));
             }
@@ -447,11 +462,10 @@ impl Model {
                     b,
                     Some("inertia"),
                     ModelRule::OutOfRange {
-                        field: "inertia entry".into(),
+                        field: "inertia entry",
                         value: *x,
                         max: MAX_INERTIA,
                         unit: "kg m^2",
-                        rule: "every inertia entry is at most MAX_MASS MAX_LENGTH^2 in magnitude",
                     },
                 ));
             }
