@@ -383,3 +383,15 @@ fn nul_and_esc_in_names_are_escaped() {
         "{e}"
     );
 }
+
+#[test]
+fn pose_root_position_1e300_is_an_error() {
+    let d = folder("rootpos");
+    std::fs::write(d.join("p.toml"), "root_position = [1e300, 0, 0]\n").unwrap();
+    let e = fails(&d, &["inertia", "--pose", "p.toml", "--about", "origin"]);
+    assert!(
+        e.contains("p.toml:1: root_position: 1e300 m is beyond the bound of 1e6 m"),
+        "{e}"
+    );
+    assert!(!e.contains("not a finite number"), "{e}");
+}

@@ -46,6 +46,11 @@ use thiserror::Error;
 /// The format tag a pose file may carry as `format = "soma-pose/1"`.
 pub const FORMAT_TAG: &str = "soma-pose/1";
 
+/// The largest magnitude of a component of `root_position` (O1 from O in R), m: a thousand
+/// kilometres, far beyond any motion soma simulates, far below what overflows the whole-body
+/// inertia about O.
+pub const MAX_ROOT_POSITION: f64 = 1e6;
+
 /// A posture and, optionally, the generalized speeds, in SI.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Pose {
@@ -124,6 +129,15 @@ pub enum PoseErrorKind {
         index: usize,
         /// The value.
         value: f64,
+    },
+    /// A root position beyond [`MAX_ROOT_POSITION`]: the whole-body inertia about O and the
+    /// dynamics would overflow.
+    #[error("{value:e} m is beyond the bound of {max:e} m (rule: the root position is at most 1e6 m from O in each component)")]
+    OutOfRange {
+        /// The value, m.
+        value: f64,
+        /// The bound, m.
+        max: f64,
     },
     /// A frame name that is not one of the accepted ones.
     #[error("unknown frame '{name}' (expected {expected})")]
@@ -717,6 +731,24 @@ fn build(model: &Model, raw: &RawPose, lines: &Lines) -> Result<Pose, PoseError>
     if let Some(e) = &raw.coordinates {
         coordinates(model, lines, e, af, lf, &mut q)?;
     }
+    // Set by `root_position` or by `coordinates` `root.x` ...: either is named.
+    if let Some(i) = (0..3).find(|&i| q.values[i].is_nan() || q.values[i].abs() > MAX_ROOT_POSITION)
+    {
+        let key = q.seen[i].clone().unwrap_or_else(|| "root_position".into());
+        let line = if key == "root_position" {
+            lines.top("root_position")
+        } else {
+            lines.top("coordinates")
+        };
+        return Err(at(
+            key,
+            line,
+            PoseErrorKind::OutOfRange {
+                value: q.values[i],
+                max: MAX_ROOT_POSITION,
+            },
+        ));
+    }
     let speeds = if raw.root_velocity.is_some() || raw.speeds.is_some() {
         let mut y = Slots::new(n);
         if let Some(v) = &raw.root_velocity {
@@ -1100,6 +1132,21 @@ coordinates = { "left_elbow.beta" = 0.5, "root.z" = 1.0, "upper left arm.alpha" 
             );
             assert!(took.as_secs_f64() < 5.0, "{syntax:?}: {took:?}");
         }
+    }
+
+    #[test]
+    fn root_position_1e300_is_an_error() {
+        let e = err_toml("root_position = [1e300, 0, 0]\n");
+        assert_eq!(e.key.as_deref(), Some("root_position"));
+        assert_eq!(e.line, Some(1));
+        assert!(
+            e.to_string()
+                .contains("1e300 m is beyond the bound of 1e6 m"),
+            "{e}"
+        );
+        assert!(toml("root_position = [1e5, 0, 0]\n").is_ok());
+        let e = err_toml("[coordinates]\n\"root.y\" = -2e6\n");
+        assert_eq!(e.key.as_deref(), Some("coordinates.\"root.y\""), "{e}");
     }
 
     #[test]
