@@ -12,7 +12,6 @@ mod view;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use soma::anthropometry::{self, DEFAULT_MODEL};
-use soma::model::file::load_model;
 use soma::model::Model;
 use soma::pose::load_pose;
 use soma::units::UnitSystem;
@@ -349,22 +348,10 @@ impl<E: std::fmt::Display> From<E> for CliError {
     }
 }
 
-/// Load a model: a path if a file of that name exists, else a built-in name.
+/// Load a model by the library's one rule (`soma::anthropometry::load_named`): `builtin:NAME`,
+/// a regular file, else a built-in name.
 pub fn resolve_model(arg: &str) -> Result<Model, CliError> {
-    let path = Path::new(arg);
-    if path.exists() {
-        return load_model(path).map_err(CliError::from);
-    }
-    match anthropometry::load_builtin(arg) {
-        Some(r) => r.map_err(CliError::from),
-        None => {
-            let names: Vec<&str> = anthropometry::BUILTINS.iter().map(|b| b.name).collect();
-            Err(CliError(format!(
-                "{arg}: no such file, and not a built-in model (built-ins: {})",
-                names.join(", ")
-            )))
-        }
-    }
+    anthropometry::load_named(arg, None).map_err(CliError::from)
 }
 
 fn run(command: Command) -> Result<(String, u8), CliError> {
@@ -587,6 +574,20 @@ fn run(command: Command) -> Result<(String, u8), CliError> {
     text.map(|t| (t, 0))
 }
 
+/// A message with its control characters escaped (`\0`, `\u{1b}`), so that a name or file
+/// name with NUL or ESC in it never reaches the terminal raw. Line breaks stay.
+pub fn printable(msg: &str) -> String {
+    let mut out = String::with_capacity(msg.len());
+    for c in msg.chars() {
+        if c.is_control() && c != '\n' {
+            out.extend(c.escape_debug());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli.command) {
@@ -599,7 +600,7 @@ fn main() -> ExitCode {
             ExitCode::from(code)
         }
         Err(CliError(msg)) => {
-            eprintln!("soma: error: {msg}");
+            eprintln!("soma: error: {}", printable(&msg));
             ExitCode::from(1)
         }
     }

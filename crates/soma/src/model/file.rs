@@ -7,6 +7,7 @@
 
 use super::{Body, BuildError, Erratum, Model, ModelInfo, ModelRule, Provenance};
 use crate::inertia::{Inertia, Tolerance};
+use crate::io::read::{read_text, ReadError, TEXT_CAP};
 use crate::units::{self, UnitError};
 use nalgebra::Vector3;
 use serde::Deserialize;
@@ -20,9 +21,18 @@ pub const FORMAT_TAG: &str = "soma-model/1";
 /// What went wrong in a model file.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum FileErrorKind {
-    /// The file cannot be read.
+    /// The file cannot be read (missing, a symbolic link loop, not a regular file, too large).
     #[error("cannot read the file: {0}")]
-    Io(String),
+    Io(#[from] ReadError),
+    /// A name that is neither a model file nor a built-in model (`file_checked`: a bare name,
+    /// for which no file was found either; false for `builtin:NAME`).
+    #[error("{}not a built-in model (built-ins: {builtins})", if *.file_checked { "no such file, and " } else { "" })]
+    NotBuiltin {
+        /// Whether a file of that name was looked for.
+        file_checked: bool,
+        /// The built-in names, comma-separated.
+        builtins: String,
+    },
     /// TOML or JSON syntax, a missing or unknown field, a value of the wrong type.
     #[error("{0}")]
     Syntax(String),
@@ -161,6 +171,7 @@ struct RawModel {
 struct RawLandmark {
     name: String,
     body: usize,
+    #[serde(deserialize_with = "triple")]
     position: [f64; 3],
     note: Option<String>,
 }
@@ -196,7 +207,9 @@ struct RawBody {
     name: String,
     lower_body: usize,
     mass: f64,
+    #[serde(deserialize_with = "triple")]
     origin: [f64; 3],
+    #[serde(deserialize_with = "triple")]
     mass_center: [f64; 3],
     inertia: RawInertia,
     source: Option<String>,
@@ -204,6 +217,20 @@ struct RawBody {
     printed: BTreeMap<String, f64>,
     joint: Option<String>,
 }
+
+/// An `[x, y, z]` array of exactly three numbers ("expected 3 numbers, found 4", as the pose and
+/// scenario readers say; serde's `[f64; 3]` would silently drop a fourth entry in TOML).
+fn triple<'de, D: serde::Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Error> {
+    let v = Vec::<f64>::deserialize(d)?;
+    <[f64; 3]>::try_from(v.as_slice()).map_err(|_| {
+        serde::de::Error::custom(format!("expected 3 numbers [x, y, z], found {}", v.len()))
+    })
+}
+
+/// The largest accepted `inertia_rounding`, kg m^2 (after unit conversion): the rounding of a
+/// printed table is a few units of its last digit, far below this. A larger value would turn the
+/// inertia rules off (an infinite or NaN one disables them all).
+pub const MAX_INERTIA_ROUNDING: f64 = 1e-3;
 
 #[derive(Debug, Deserialize)]
 #[serde(untagged)]
@@ -257,6 +284,8 @@ struct Lines {
     bodies: Vec<(usize, BTreeMap<String, usize>)>,
     /// [units] key -> line.
     units: BTreeMap<String, usize>,
+    /// The line of `tolerance.inertia_rounding`.
+    tolerance: Option<usize>,
 }
 
 /// The 1-based line of a byte offset in a text (shared by the file readers).
@@ -266,6 +295,35 @@ pub(crate) fn line_of(text: &str, offset: usize) -> usize {
         .filter(|&b| b == b'\n')
         .count()
         + 1
+}
+
+/// The line starts of a text, for many [`line_of`] lookups in one pass: each lookup is a
+/// binary search, so locating every key of a large file stays linear-logarithmic (a scan from
+/// the start per key is quadratic).
+pub(crate) struct LineIndex {
+    /// Byte offsets of the newlines, ascending.
+    newlines: Vec<usize>,
+    len: usize,
+}
+
+impl LineIndex {
+    pub(crate) fn new(text: &str) -> LineIndex {
+        LineIndex {
+            newlines: text
+                .bytes()
+                .enumerate()
+                .filter(|(_, b)| *b == b'\n')
+                .map(|(i, _)| i)
+                .collect(),
+            len: text.len(),
+        }
+    }
+
+    /// The 1-based line of a byte offset (as [`line_of`]).
+    pub(crate) fn line(&self, offset: usize) -> usize {
+        let o = offset.min(self.len);
+        self.newlines.partition_point(|&n| n < o) + 1
+    }
 }
 
 /// The 1-based column of a byte offset in a text.
@@ -281,11 +339,19 @@ fn toml_lines(text: &str) -> Lines {
         body: Vec<toml::Spanned<BTreeMap<String, toml::Spanned<serde::de::IgnoredAny>>>>,
         #[serde(default)]
         units: BTreeMap<String, toml::Spanned<serde::de::IgnoredAny>>,
+        #[serde(default)]
+        tolerance: BTreeMap<String, toml::Spanned<serde::de::IgnoredAny>>,
     }
     let Ok(p) = toml::from_str::<Probe>(text) else {
         return Lines::default();
     };
+    let index = LineIndex::new(text);
+    let line_of = |_: &str, o: usize| index.line(o);
     Lines {
+        tolerance: p
+            .tolerance
+            .get("inertia_rounding")
+            .map(|v| line_of(text, v.span().start)),
         units: p
             .units
             .iter()
@@ -334,6 +400,8 @@ fn body_at(text: &str, offset: usize) -> Option<usize> {
 fn json_lines(text: &str, count: usize) -> Lines {
     let mut bodies = Vec::new();
     let mut from = 0;
+    let index = LineIndex::new(text);
+    let line_of = |_: &str, o: usize| index.line(o);
     for _ in 0..count {
         let Some(i) = text[from..].find("\"number\"") else {
             break;
@@ -345,6 +413,7 @@ fn json_lines(text: &str, count: usize) -> Lines {
     Lines {
         bodies,
         units: BTreeMap::new(),
+        tolerance: None,
     }
 }
 
@@ -413,10 +482,10 @@ pub fn load_model(path: &Path) -> Result<Model, ModelFileError> {
 /// bytes the model was built from (for [`content_hash`]).
 pub fn read_model(path: &Path) -> Result<(Model, String), ModelFileError> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| {
+    let text = read_text(path, TEXT_CAP).map_err(|e| {
         ModelFileError::from(FileErrorDetail {
             file: Some(name.clone()),
-            ..FileErrorDetail::new(FileErrorKind::Io(e.to_string()))
+            ..FileErrorDetail::new(FileErrorKind::Io(e))
         })
     })?;
     let model = parse_model(&text, Syntax::from_path(path), Some(&name))?;
@@ -465,8 +534,9 @@ impl ModelSource {
     }
 }
 
-/// The prefix of a built-in model's [`ModelSource::source`].
-pub const BUILTIN_PREFIX: &str = "builtin:";
+/// The prefix of a built-in model's [`ModelSource::source`] (the one `builtin:` of
+/// [`crate::io::read`]).
+pub use crate::io::read::BUILTIN_PREFIX;
 
 fn unit_error(e: UnitError, line: Option<usize>) -> FileErrorDetail {
     FileErrorDetail {
@@ -492,10 +562,23 @@ fn build(raw: RawModel, lines: &LazyLines) -> Result<Model, ModelFileError> {
             .map_err(|e| ModelFileError::from(unit_error(e, uline("inertia"))))?,
         None => mf * lf * lf,
     };
-    let tolerance = raw
-        .tolerance
-        .inertia_rounding
-        .map(|h| Tolerance::printed(h * inf));
+    let tolerance = match raw.tolerance.inertia_rounding {
+        None => None,
+        Some(h) => {
+            let si = h * inf;
+            if !(si.is_finite() && (0.0..=MAX_INERTIA_ROUNDING).contains(&si)) {
+                return Err(FileErrorDetail {
+                    line: lines.get().tolerance,
+                    field: Some("tolerance.inertia_rounding".into()),
+                    ..FileErrorDetail::new(FileErrorKind::Syntax(format!(
+                        "{h} (= {si:e} kg m^2) is not a rounding: it must be a finite number from 0 to {MAX_INERTIA_ROUNDING:e} kg m^2 (a larger one would turn the inertia rules off)"
+                    )))
+                }
+                .into());
+            }
+            Some(Tolerance::printed(si))
+        }
+    };
     let mut bodies = Vec::with_capacity(raw.body.len());
     for (index, rb) in raw.body.into_iter().enumerate() {
         let inertia = match rb.inertia {
@@ -789,6 +872,163 @@ inertia = { xx = 0.2, yy = 0.2, zz = 0.01, xy = 0.001 }
             "{e}"
         );
         assert_eq!(e.field.as_deref(), Some("inertia"));
+    }
+
+    #[test]
+    fn model_vector_with_four_or_six_entries_is_an_error() {
+        for (from, to, line) in [
+            ("origin = [0, 0, -0.1]", "origin = [0, 0, -0.1, 7]", 19),
+            (
+                "mass_center = [0, 0, -1]",
+                "mass_center = [0, 0, -1, 1, 2, 3]",
+                20,
+            ),
+        ] {
+            let e = err(&GOOD.replace(from, to));
+            assert!(matches!(e.kind, FileErrorKind::Syntax(_)), "{e}");
+            let found = to.matches(',').count() + 1;
+            assert!(
+                e.to_string()
+                    .contains(&format!("expected 3 numbers [x, y, z], found {found}")),
+                "{e}"
+            );
+            assert_eq!(e.line, Some(line), "{e}");
+        }
+        let landmark =
+            format!("{GOOD}\n[[landmark]]\nname = \"tip\"\nbody = 2\nposition = [0, 0, 0, 0]\n");
+        let e = err(&landmark);
+        assert!(e.to_string().contains("found 4"), "{e}");
+        let j = r#"{"name": "one", "body": [{"number": 1, "name": "b", "lower_body": 0,
+            "mass": 2.0, "origin": [0,0,0,0], "mass_center": [0,0,0], "inertia": [1,1,1]}]}"#;
+        let e = parse_model(j, Syntax::Json, Some("m.json")).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("expected 3 numbers [x, y, z], found 4"),
+            "{e}"
+        );
+        assert!(!e.to_string().contains("trailing"), "{e}");
+    }
+
+    #[test]
+    fn inertia_rounding_inf_nan_or_huge_is_an_error() {
+        // A negative principal moment of -0.05 in the leg's inertia: loads only with a
+        // rounding that turns the rules off.
+        let bad = GOOD.replace("xy = 0.001", "xy = 0.25");
+        for h in ["inf", "nan", "1e300", "-1"] {
+            let text = bad.replace(
+                "[units]",
+                &format!("[tolerance]\ninertia_rounding = {h}\n[units]"),
+            );
+            let e = err(&text);
+            assert_eq!(
+                e.field.as_deref(),
+                Some("tolerance.inertia_rounding"),
+                "{h}: {e}"
+            );
+            assert!(e.to_string().contains("from 0 to 1e-3 kg m^2"), "{e}");
+            assert_eq!(e.line, Some(4), "{e}");
+        }
+        let ok = GOOD.replace(
+            "[units]",
+            "[tolerance]\ninertia_rounding = 0.00005\n[units]",
+        );
+        assert!(parse_model(&ok, Syntax::Toml, None).is_ok());
+    }
+
+    #[test]
+    fn joint_named_root_is_an_error() {
+        for name in ["root", "Root"] {
+            let e = err(&GOOD.replace(
+                "name = \"leg\"",
+                &format!("name = \"leg\"\njoint = \"{name}\""),
+            ));
+            assert!(
+                matches!(e.kind, FileErrorKind::Rule(ModelRule::BadName { .. })),
+                "{e}"
+            );
+            assert_eq!(e.field.as_deref(), Some("joint"));
+            assert!(e.to_string().contains("is reserved"), "{e}");
+        }
+        let e = err(&GOOD.replace("name = \"leg\"", "name = \"root\""));
+        assert!(
+            e.to_string().contains("body name 'root' is reserved"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn joint_name_colliding_with_a_coordinate_name_is_an_error() {
+        let e = err(&GOOD.replace("name = \"leg\"", "name = \"leg\"\njoint = \"hip.alpha\""));
+        assert!(e.to_string().contains("contains '.'"), "{e}");
+        // Joints are addressed case-insensitively: two that differ only in case collide.
+        let text = GOOD
+            .replace("name = \"trunk\"", "name = \"trunk\"\njoint = \"Hip\"")
+            .replace("name = \"leg\"", "name = \"leg\"\njoint = \"hip\"");
+        let e = err(&text);
+        assert!(
+            matches!(
+                e.kind,
+                FileErrorKind::Rule(ModelRule::DuplicateJoint { .. })
+            ),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn control_characters_in_names_are_an_error() {
+        for (from, to) in [
+            ("name = \"leg\"", "name = \"le\\u001b[31mg\""),
+            ("name = \"leg\"", "name = \"leg\"\njoint = \"h\\u0000ip\""),
+            ("name = \"two\"", "name = \"t\\u0007wo\""),
+        ] {
+            let e = err(&GOOD.replace(from, to));
+            assert!(e.to_string().contains("control character"), "{e}");
+            // The rule quotes the name escaped (the CLI escapes the whole message).
+            let rule = e.kind.to_string();
+            assert!(!rule.chars().any(char::is_control), "{rule:?}");
+        }
+    }
+
+    #[test]
+    fn mass_1e308_is_an_error_naming_the_body() {
+        // 1e308 slug overflows to inf kg.
+        let e = err(&GOOD.replace("mass = 0.5", "mass = 1e308"));
+        assert_eq!(e.body, Some(2));
+        assert_eq!(e.line, Some(18));
+        assert!(
+            e.to_string().starts_with(
+                "x.toml:18: body 2 (leg): mass: mass inf kg is beyond the bound of 1e6 kg"
+            ),
+            "{e}"
+        );
+        let e = err(&GOOD
+            .replace("mass = \"slug\"", "mass = \"kg\"")
+            .replace("mass = 0.5", "mass = 1e308"));
+        assert!(
+            e.to_string()
+                .contains("mass 1e308 kg is beyond the bound of 1e6 kg"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn origin_1e308_is_an_error_naming_the_body() {
+        let e = err(&GOOD.replace("origin = [0, 0, -0.1]", "origin = [1e308, 0, -0.1]"));
+        assert!(
+            e.to_string().starts_with(
+                "x.toml:19: body 2 (leg): origin: origin x 3.048e307 m is beyond the bound of 1e3 m"
+            ),
+            "{e}"
+        );
+        let e = err(&GOOD.replace(
+            "inertia = [0.1, 0.1, 0.05]",
+            "inertia = [1e300, 1e300, 1e300]",
+        ));
+        assert!(
+            e.to_string()
+                .contains("body 1 (trunk): inertia: inertia entry"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -8,15 +8,16 @@ use super::run::{Method, RunSettings};
 use super::system::{Driver, Setup, TimedLoad};
 use crate::anthropometry;
 use crate::dynamics::{AngleLimits, ExternalLoad, JointProperties, LoadFrame};
+use crate::io::read::{read_text, resolve_source, ReadError, Source, BUILTIN_PREFIX, TEXT_CAP};
 use crate::model::file::line_of;
-use crate::model::file::{read_model, ModelSource};
-use crate::model::Model;
+use crate::model::file::ModelSource;
+use crate::model::{escaped, name_problem, Model, NameKind};
 use crate::pose::{parse_pose, resolve_body, Pose};
 use crate::units;
 use nalgebra::Vector3;
 use serde::Deserialize;
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use thiserror::Error;
 
 /// A scenario that cannot be loaded: the file, the line where known, the key and the rule.
@@ -234,36 +235,50 @@ fn key_line(text: &str, key: &str) -> Option<usize> {
     None
 }
 
-/// Load a scenario by built-in name or path.
+/// Load a scenario by the one rule of [`resolve_source`]: `builtin:NAME` is a built-in only; a
+/// bare name is a regular file of that name if there is one, else the built-in of that name (a
+/// directory, e.g. a results folder `fall`, does not shadow the built-in `fall`).
 pub fn load_scenario(arg: &str) -> Result<Scenario, ScenarioError> {
-    let path = Path::new(arg);
-    if path.exists() {
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
-            file: Some(arg.to_string()),
-            line: None,
-            key: None,
-            message: format!("cannot read the file: {e}"),
-        })?;
-        return parse_scenario(&text, Some(arg), path.parent());
-    }
-    match BUILTIN_SCENARIOS
-        .iter()
-        .find(|b| b.name.eq_ignore_ascii_case(arg.trim()))
-    {
-        Some(b) => parse_scenario(b.text, Some(&format!("builtin:{}", b.name)), None),
-        None => Err(ScenarioError {
-            file: Some(arg.to_string()),
-            line: None,
-            key: None,
-            message: format!(
-                "no such file, and not a built-in scenario (built-ins: {})",
-                BUILTIN_SCENARIOS
-                    .iter()
-                    .map(|b| b.name)
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
-        }),
+    let builtin = |name: &str| {
+        BUILTIN_SCENARIOS
+            .iter()
+            .find(|b| b.name.eq_ignore_ascii_case(name.trim()))
+    };
+    let unknown = |file_checked: bool| ScenarioError {
+        file: Some(arg.to_string()),
+        line: None,
+        key: None,
+        message: format!(
+            "{}not a built-in scenario (built-ins: {})",
+            if file_checked {
+                "no such file, and "
+            } else {
+                ""
+            },
+            BUILTIN_SCENARIOS
+                .iter()
+                .map(|b| b.name)
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    };
+    match resolve_source(arg, None, |n| builtin(n).is_some()) {
+        Source::Builtin(name) => match builtin(name) {
+            Some(b) => parse_scenario(b.text, Some(&format!("{BUILTIN_PREFIX}{}", b.name)), None),
+            None => Err(unknown(false)),
+        },
+        Source::File(path) => {
+            let text = read_text(&path, TEXT_CAP).map_err(|e| match e {
+                ReadError::NotFound => unknown(true),
+                e => ScenarioError {
+                    file: Some(arg.to_string()),
+                    line: None,
+                    key: None,
+                    message: format!("cannot read the file: {e}"),
+                },
+            })?;
+            parse_scenario(&text, Some(arg), path.parent())
+        }
     }
 }
 
@@ -356,29 +371,15 @@ pub fn parse_scenario(
         .model
         .clone()
         .unwrap_or_else(|| anthropometry::DEFAULT_MODEL.to_string());
-    let (model, model_source) = match anthropometry::builtin(&model_arg) {
-        Some(b) => (
-            b.load().map_err(|e| fail("model", e.to_string()))?,
-            ModelSource::builtin(b),
-        ),
-        None => {
-            let p: PathBuf = match dir {
-                Some(d) if Path::new(&model_arg).is_relative() => d.join(&model_arg),
-                _ => PathBuf::from(&model_arg),
-            };
-            if !p.exists() {
-                return Err(fail(
-                    "model",
-                    format!(
-                        "'{model_arg}' is neither a built-in model nor a file ({})",
-                        p.display()
-                    ),
-                ));
-            }
-            let (model, text) = read_model(&p).map_err(|e| fail("model", e.to_string()))?;
-            (model, ModelSource::file(&p, &text))
+    // A built-in scenario's model is a built-in, whatever files the current folder holds.
+    let model_arg = match file {
+        Some(f) if f.starts_with(BUILTIN_PREFIX) && !model_arg.starts_with(BUILTIN_PREFIX) => {
+            format!("{BUILTIN_PREFIX}{model_arg}")
         }
+        _ => model_arg,
     };
+    let (model, model_source) = anthropometry::load_named_with_source(&model_arg, dir)
+        .map_err(|e| fail("model", e.to_string()))?;
     let af = units::angle_factor(raw.units.as_deref().unwrap_or("deg"))
         .map_err(|e| fail("units", e.to_string()))?;
     let duration =
@@ -580,6 +581,30 @@ pub fn parse_scenario(
             let center = triple(&s.center, &key, "centre in the body's frame, m")
                 .map_err(|m| fail(&key, m))?;
             let radius = positive(Some(s.radius), 0.0, "radius").map_err(|m| fail(&key, m))?;
+            if let Some(problem) = name_problem(&s.name, NameKind::Other) {
+                return Err(fail(
+                    &key,
+                    format!("sphere name {} {problem}", escaped(&s.name)),
+                ));
+            }
+            // The name heads the sphere's columns in contacts.csv: one name, one sphere.
+            if let Some(first) = contacts.iter().find(|o| o.name == s.name) {
+                return Err(fail(
+                    &key,
+                    format!(
+                        "the sphere name {} is used twice (also by a sphere on body {}{}); rule: contact sphere names are unique",
+                        escaped(&s.name),
+                        first.body,
+                        if c.spheres.as_deref() == Some("default")
+                            && default_spheres(&model).iter().any(|d| d.name == s.name)
+                        {
+                            ", one of the default spheres"
+                        } else {
+                            ""
+                        }
+                    ),
+                ));
+            }
             contacts.push(ContactSphere {
                 name: s.name.clone(),
                 body,
@@ -695,4 +720,95 @@ fn joint_props(r: &RawJoint, af: f64) -> Result<JointProperties, String> {
         p.limits = Some(lim);
     }
     Ok(p)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TWO_SPHERES: &str = r#"
+name = "spheres"
+duration = 0.1
+[contact]
+[[contact.sphere]]
+name = "heel"
+body = "1"
+center = [0, 0, 0]
+radius = 0.05
+[[contact.sphere]]
+name = "heel"
+body = "2"
+center = [0, 0, 0]
+radius = 0.05
+"#;
+
+    #[test]
+    fn duplicate_contact_sphere_names_are_an_error() {
+        let e = parse_scenario(TWO_SPHERES, Some("s.toml"), None).unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("contact.sphere[1]"));
+        assert!(e.message.contains("'heel' is used twice"), "{e}");
+        let ok = TWO_SPHERES.replacen(
+            "name = \"heel\"\nbody = \"2\"",
+            "name = \"toe\"\nbody = \"2\"",
+            1,
+        );
+        assert_eq!(
+            parse_scenario(&ok, None, None)
+                .unwrap()
+                .setup
+                .contacts
+                .len(),
+            2
+        );
+    }
+
+    #[test]
+    fn contact_sphere_named_like_a_default_sphere_is_an_error() {
+        let m = anthropometry::load_builtin(anthropometry::DEFAULT_MODEL)
+            .unwrap()
+            .unwrap();
+        let taken = default_spheres(&m)[0].name.clone();
+        let text = format!(
+            "name = \"x\"\nduration = 0.1\n[contact]\nspheres = \"default\"\n[[contact.sphere]]\nname = \"{taken}\"\nbody = \"1\"\ncenter = [0, 0, 0]\nradius = 0.05\n"
+        );
+        let e = parse_scenario(&text, None, None).unwrap_err();
+        assert!(e.message.contains("one of the default spheres"), "{e}");
+    }
+
+    #[test]
+    fn control_characters_in_sphere_names_are_an_error() {
+        let text = TWO_SPHERES.replacen("name = \"heel\"", "name = \"he\\u001bel\"", 1);
+        let e = parse_scenario(&text, None, None).unwrap_err();
+        assert!(e.message.contains("control character"), "{e}");
+        assert!(!e.message.chars().any(char::is_control), "{e:?}");
+    }
+
+    #[test]
+    fn builtin_prefix_names_a_builtin_scenario() {
+        let s = load_scenario("builtin:fall").unwrap();
+        assert_eq!(
+            s.name,
+            parse_scenario(BUILTIN_SCENARIOS[0].text, None, None)
+                .unwrap()
+                .name
+        );
+        let e = load_scenario("builtin:nothing").unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("builtin:nothing: not a built-in scenario (built-ins: fall,"),
+            "{e}"
+        );
+        let e = load_scenario("no/such/scenario.toml").unwrap_err();
+        assert!(
+            e.to_string().contains("no such file, and not a built-in"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn scenario_model_builtin_prefix_is_accepted() {
+        let text = "name = \"x\"\nduration = 0.1\nmodel = \"builtin:huston-female-50\"\n";
+        let s = parse_scenario(text, None, None).unwrap();
+        assert_eq!(s.model.name(), "huston-female-50");
+    }
 }
