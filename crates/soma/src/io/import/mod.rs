@@ -150,18 +150,33 @@ pub fn load_motion(
         Some(p) => Some((p.display().to_string(), read_text(p)?)),
         None => None,
     };
+    let mapping = mapping_text.as_ref().map(|(f, t)| (f.as_str(), t.as_str()));
+    parse_motion(model, &text, &shown, format, mapping, options)
+}
+
+/// Import a motion from its text (what [`load_motion`] does once the files are read): `file`
+/// names it in messages; `mapping` is a mapping file's (name, text), `None`: the defaults;
+/// `options.format` and `options.mapping` are not used (the format is `format`).
+pub fn parse_motion(
+    model: &Model,
+    text: &str,
+    file: &str,
+    format: MotionFormat,
+    mapping: Option<(&str, &str)>,
+    options: &ImportOptions,
+) -> Result<Motion, ImportError> {
     match format {
         MotionFormat::Storage => {
-            let table = storage::parse_storage(&text, &shown)?;
-            let map = match &mapping_text {
+            let table = storage::parse_storage(text, file)?;
+            let map = match mapping {
                 Some((f, t)) => mapping::CoordinateMapping::parse(t, f)?,
                 None => mapping::CoordinateMapping::default_for(model, &table)?,
             };
             map.apply(model, &table)
         }
         MotionFormat::Bvh => {
-            let b = bvh::parse_bvh(&text, &shown)?;
-            let map = match &mapping_text {
+            let b = bvh::parse_bvh(text, file)?;
+            let map = match mapping {
                 Some((f, t)) => skeleton::SkeletonMapping::parse(t, f)?,
                 None => skeleton::SkeletonMapping::cmu(),
             };

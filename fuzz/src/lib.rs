@@ -1,0 +1,254 @@
+//! soma's fuzz targets: one plain function per reader, taking the bytes of a file and reading
+//! them as the `soma` CLI reads that kind of file (the text, then the same library entry point
+//! and the same checks, then the error's message as the CLI would print it).
+//!
+//! These functions are the ONE copy shared by the cargo-fuzz binaries in `fuzz/fuzz_targets/`
+//! (nightly, libFuzzer) and the corpus replay test `crates/soma/tests/fuzz_replay.rs` (stable,
+//! part of `cargo test --workspace`), which includes this file as a module. It may therefore
+//! use only `std` and `soma`. See docs/fuzzing.md.
+//!
+//! A new target (say a TRC reader) is its function here and one entry in [`TARGETS`], plus
+//! the three-line binary `fuzz/fuzz_targets/<name>.rs` and its `[[bin]]` in `fuzz/Cargo.toml`;
+//! the replay test checks that these agree.
+
+use soma::anthropometry;
+use soma::anthropometry::geometric::measurements::{parse_measurements, MeasurementSyntax};
+use soma::anthropometry::geometric::yeadon::yeadon_model;
+use soma::io::import::bvh::{parse_bvh, Bvh};
+use soma::io::import::c3d::parse_c3d;
+use soma::io::import::mapping::CoordinateMapping;
+use soma::io::import::skeleton::SkeletonMapping;
+use soma::io::import::storage::{parse_storage, Storage};
+use soma::io::import::{parse_motion, ImportOptions, MotionFormat};
+use soma::model::file::{parse_model, Syntax};
+use soma::model::Model;
+use soma::pose::parse_pose;
+use soma::simulate::parse_scenario;
+use std::hint::black_box;
+use std::sync::OnceLock;
+
+/// A fuzz target: its name (the cargo-fuzz binary and the folders `fuzz/corpus/<name>/` and
+/// `fuzz/regressions/<name>/`) and the function that reads one input.
+pub struct Target {
+    /// The target's name.
+    pub name: &'static str,
+    /// Reads one input; must neither panic nor take long on any bytes.
+    pub run: fn(&[u8]),
+}
+
+/// Every fuzz target, one per reader and syntax.
+pub const TARGETS: &[Target] = &[
+    Target {
+        name: "model_toml",
+        run: model_toml,
+    },
+    Target {
+        name: "model_json",
+        run: model_json,
+    },
+    Target {
+        name: "pose_toml",
+        run: pose_toml,
+    },
+    Target {
+        name: "pose_json",
+        run: pose_json,
+    },
+    Target {
+        name: "scenario",
+        run: scenario,
+    },
+    Target {
+        name: "measurements_toml",
+        run: measurements_toml,
+    },
+    Target {
+        name: "measurements_text",
+        run: measurements_text,
+    },
+    Target {
+        name: "bvh",
+        run: bvh,
+    },
+    Target {
+        name: "storage",
+        run: storage,
+    },
+    Target {
+        name: "storage_mapping",
+        run: storage_mapping,
+    },
+    Target {
+        name: "bvh_mapping",
+        run: bvh_mapping,
+    },
+    Target {
+        name: "c3d",
+        run: c3d,
+    },
+];
+
+/// The text of a file as the CLI reads it (`std::fs::read_to_string`): bytes that are not
+/// UTF-8 are an error there, before any parser sees them.
+fn text(data: &[u8]) -> Option<&str> {
+    std::str::from_utf8(data).ok()
+}
+
+/// The CLI prints an error with its `Display`: format it (a message can fail too).
+fn report<T, E: std::fmt::Display>(r: Result<T, E>) {
+    match r {
+        Ok(v) => {
+            black_box(v);
+        }
+        Err(e) => {
+            black_box(e.to_string());
+        }
+    }
+}
+
+/// The built-in default model (`huston-male-50`), built once: poses, states and motions are
+/// read against it, as `soma` does when no model is given.
+fn default_model() -> &'static Model {
+    static MODEL: OnceLock<Model> = OnceLock::new();
+    MODEL.get_or_init(|| {
+        anthropometry::load_builtin(anthropometry::DEFAULT_MODEL)
+            .expect("the default model is built in")
+            .expect("the built-in default model is valid")
+    })
+}
+
+/// A model file in TOML: parse, build and validate the model (`soma ... MODEL.toml`).
+pub fn model_toml(data: &[u8]) {
+    if let Some(t) = text(data) {
+        report(parse_model(t, Syntax::Toml, Some("fuzz.toml")));
+    }
+}
+
+/// A model file in JSON: parse, build and validate the model (`soma ... MODEL.json`).
+pub fn model_json(data: &[u8]) {
+    if let Some(t) = text(data) {
+        report(parse_model(t, Syntax::Json, Some("fuzz.json")));
+    }
+}
+
+/// A pose or state file in TOML, against the default model (`--pose`, `--state`).
+pub fn pose_toml(data: &[u8]) {
+    if let Some(t) = text(data) {
+        report(parse_pose(
+            default_model(),
+            t,
+            Syntax::Toml,
+            Some("fuzz.toml"),
+        ));
+    }
+}
+
+/// A pose or state file in JSON, against the default model (`--pose`, `--state`).
+pub fn pose_json(data: &[u8]) {
+    if let Some(t) = text(data) {
+        report(parse_pose(
+            default_model(),
+            t,
+            Syntax::Json,
+            Some("fuzz.json"),
+        ));
+    }
+}
+
+/// A scenario file (`soma simulate FILE`): parse it, resolving its model among the built-ins
+/// (a model path is taken relative to the working directory).
+pub fn scenario(data: &[u8]) {
+    if let Some(t) = text(data) {
+        report(parse_scenario(t, Some("fuzz.toml"), None));
+    }
+}
+
+/// Reads measurements as `soma generate --measurements FILE`: parse, then Yeadon's model.
+fn measurements(data: &[u8], syntax: MeasurementSyntax, file: &str) {
+    if let Some(t) = text(data) {
+        report(parse_measurements(t, syntax, Some(file)).and_then(|m| yeadon_model(&m)));
+    }
+}
+
+/// A measurement file in soma's TOML, then Yeadon's model.
+pub fn measurements_toml(data: &[u8]) {
+    measurements(data, MeasurementSyntax::Toml, "fuzz.toml")
+}
+
+/// A measurement file in the `yeadon` package's text format, then Yeadon's model.
+pub fn measurements_text(data: &[u8]) {
+    measurements(data, MeasurementSyntax::YeadonText, "fuzz.txt")
+}
+
+/// Reads a motion as `soma import FILE`: import it for the default model with the default
+/// options and mapping, then check the motion against the model.
+fn motion(data: &[u8], format: MotionFormat, file: &str) {
+    if let Some(t) = text(data) {
+        let model = default_model();
+        let r = parse_motion(model, t, file, format, None, &ImportOptions::default());
+        match r {
+            Ok(m) => report(m.validate(model)),
+            Err(e) => report::<(), _>(Err(e)),
+        }
+    }
+}
+
+/// A BVH file: parse, map the skeleton onto the model (CMU defaults), convert.
+pub fn bvh(data: &[u8]) {
+    motion(data, MotionFormat::Bvh, "fuzz.bvh")
+}
+
+/// An OpenSim `.mot`/`.sto` file: parse, map its coordinates (the defaults), convert.
+pub fn storage(data: &[u8]) {
+    motion(data, MotionFormat::Storage, "fuzz.mot")
+}
+
+/// The motions a mapping file is applied to: the repository's own fixtures (a `.mot` with
+/// OpenSim's gait2392 coordinates, a BVH of the CMU skeleton), parsed once.
+fn fixed_motions() -> &'static (Storage, Bvh) {
+    static MOTIONS: OnceLock<(Storage, Bvh)> = OnceLock::new();
+    MOTIONS.get_or_init(|| {
+        let mot = include_str!("../../crates/soma-cli/tests/fixtures/motion/gait2392.mot");
+        let bvh = include_str!("../../crates/soma-cli/tests/fixtures/motion/cmu-like.bvh");
+        (
+            parse_storage(mot, "gait2392.mot").expect("the fixture parses"),
+            parse_bvh(bvh, "cmu-like.bvh").expect("the fixture parses"),
+        )
+    })
+}
+
+/// A `.mot` coordinate mapping file (`--mapping FILE`): parse it and apply it to a fixed
+/// `.mot` (what [`parse_motion`] does with a mapping, without re-reading the motion).
+pub fn storage_mapping(data: &[u8]) {
+    if let Some(t) = text(data) {
+        let model = default_model();
+        let r = CoordinateMapping::parse(t, "fuzz-mapping.toml")
+            .and_then(|m| m.apply(model, &fixed_motions().0));
+        report(r.map(|m| m.validate(model).map_err(|e| e.to_string())));
+    }
+}
+
+/// A BVH skeleton mapping file (`--mapping FILE`): parse it and apply it to a fixed BVH
+/// (CLI default scale and axes).
+pub fn bvh_mapping(data: &[u8]) {
+    if let Some(t) = text(data) {
+        let model = default_model();
+        let o = ImportOptions::default();
+        let r = SkeletonMapping::parse(t, "fuzz-mapping.toml")
+            .and_then(|m| m.apply(model, &fixed_motions().1, o.scale, o.bvh_axes));
+        report(r.map(|m| m.validate(model).map_err(|e| e.to_string())));
+    }
+}
+
+/// A C3D file (`soma import FILE.c3d`): read the markers, then what `soma import` prints and
+/// writes from them.
+pub fn c3d(data: &[u8]) {
+    match parse_c3d(data, "fuzz.c3d") {
+        Ok(m) => {
+            black_box(m.visible_counts());
+            black_box(m.to_csv());
+            black_box(m.to_trc("fuzz.trc"));
+        }
+        Err(e) => report::<(), _>(Err(e)),
+    }
+}
