@@ -11,6 +11,9 @@
 #   FUZZ_RUNS=1000000 scripts/fuzz.sh 0 [TARGET...]     (a number of executions instead)
 #   FUZZ_SANITIZER=address scripts/fuzz.sh ...          (default none: the readers are safe
 #                                                        Rust; panics are what is looked for)
+#   FUZZ_KEEP_GOING=1 scripts/fuzz.sh 600 c3d           (libFuzzer -fork=1 -ignore_crashes=1:
+#                                                        save every crash and go on, for a
+#                                                        target with a known open crash)
 #   scripts/fuzz.sh --cmin [TARGET...]                  (minimise the saved corpora)
 #
 # CI never runs this (it needs nightly): `cargo test --workspace` replays the saved corpus and
@@ -84,22 +87,24 @@ table="$(mktemp)"
 for t in $targets; do
   seed "$t"
   mkdir -p "fuzz/artifacts/$t"
-  before=$(ls "fuzz/artifacts/$t" | wc -l)
+  before=$(ls "fuzz/artifacts/$t" | grep -cE '^(crash|timeout|oom|leak)-' || true)
   log="fuzz/artifacts/$t.log"
   limit=(-max_total_time="$seconds")
   [ -n "${FUZZ_RUNS:-}" ] && limit=(-runs="$FUZZ_RUNS")
-  echo "== fuzzing $t (${FUZZ_RUNS:+$FUZZ_RUNS runs}${FUZZ_RUNS:-$seconds s}), log $log"
+  [ -n "${FUZZ_KEEP_GOING:-}" ] && limit+=(-fork=1 -ignore_crashes=1)
+  what="$seconds s"; [ -n "${FUZZ_RUNS:-}" ] && what="$FUZZ_RUNS runs"
+  echo "== fuzzing $t ($what), log $log"
   start=$(date +%s)
   set +e
   (cd fuzz && cargo +nightly fuzz run --sanitizer "$sanitizer" --debug-assertions "$t" "corpus/$t" -- \
-     "${limit[@]}" -timeout=1 -rss_limit_mb=2048 -jobs=1 -workers=1 -print_final_stats=1) >"$log" 2>&1
+     "${limit[@]}" -timeout=1 -rss_limit_mb=2048 -print_final_stats=1) >"$log" 2>&1
   rc=$?
   set -e
   took=$(( $(date +%s) - start ))
   runs=$(sed -n 's/^Done \([0-9]*\) runs.*/\1/p' "$log" | tail -1)
   [ -z "$runs" ] && runs=$(sed -n 's/^stat::number_of_executed_units: *\([0-9]*\)/\1/p' "$log" | tail -1)
-  [ -z "$runs" ] && runs=$(grep -o '^#[0-9]*' "$log" | tail -1 | tr -d '#')
-  crashes=$(( $(ls "fuzz/artifacts/$t" | wc -l) - before ))
+  [ -z "$runs" ] && runs=$(grep -o '^#[0-9]*' "$log" | tail -1 | tr -d '#')  # fork mode, or a crash
+  crashes=$(( $(ls "fuzz/artifacts/$t" | grep -cE '^(crash|timeout|oom|leak)-' || true) - before ))
   [ "$rc" != 0 ] && [ "$crashes" = 0 ] && crashes="exit $rc"
   echo "$t ${runs:-?} $took $crashes" >>"$table"
 done

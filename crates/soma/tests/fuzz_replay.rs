@@ -1,19 +1,27 @@
 //! Replays the fuzz corpus and every saved crash on the stable toolchain (docs/fuzzing.md):
 //! each file of `fuzz/corpus/<target>/` and `fuzz/regressions/<target>/` goes through its
-//! target (the same functions the cargo-fuzz binaries run, `fuzz/src/lib.rs`) under
-//! `catch_unwind`; the test fails naming every file that panics or takes longer than 1 s.
+//! target (the same functions the cargo-fuzz binaries run, `fuzz/src/lib.rs`). The test fails
+//! naming every file that panics, takes longer than 1 s, or takes the process down (a stack
+//! overflow or an allocation failure aborts: each folder is therefore replayed in a child
+//! process, this test binary run again, which reports each file as it begins and ends).
 
 #[path = "../../../fuzz/src/lib.rs"]
-#[allow(dead_code)]
 mod targets;
 
 use std::collections::BTreeSet;
+use std::io::{BufRead, BufReader, Write};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 /// The slowest an input may be (libFuzzer's `-timeout=1` in scripts/fuzz.sh).
 const LIMIT: Duration = Duration::from_secs(1);
+/// How long the parent waits for one input before it stops the child.
+const HANG: Duration = Duration::from_secs(20);
+/// The child's order: replay `<kind>/<target>`.
+const CHILD: &str = "SOMA_FUZZ_REPLAY_CHILD";
 
 fn fuzz_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz")
@@ -44,40 +52,155 @@ fn subdirs(dir: &Path) -> BTreeSet<String> {
         .unwrap_or_default()
 }
 
-/// Runs every file of `fuzz/<kind>/<target>/`; the failures, one line each. Prints each
-/// target's slowest input (`slowest <kind> <target>: <time> <file>`, which scripts/fuzz.sh
-/// reads).
-fn replay(kind: &str) -> (usize, Vec<String>) {
-    let mut failures = Vec::new();
-    let mut count = 0;
-    for t in targets::TARGETS {
-        let mut slowest: Option<(Duration, String)> = None;
-        for path in files(&fuzz_dir().join(kind).join(t.name)) {
-            let bytes = std::fs::read(&path).expect("a readable corpus file");
-            let start = Instant::now();
-            let r = catch_unwind(AssertUnwindSafe(|| (t.run)(&bytes)));
-            let took = start.elapsed();
-            count += 1;
-            let shown = format!(
-                "fuzz/{kind}/{}/{}",
-                t.name,
-                path.file_name().unwrap().to_string_lossy()
-            );
-            if let Err(p) = r {
-                let msg = p
-                    .downcast_ref::<String>()
-                    .map(String::as_str)
-                    .or_else(|| p.downcast_ref::<&str>().copied())
-                    .unwrap_or("(no message)");
-                failures.push(format!("{shown}: panicked: {msg}"));
-            } else if took > LIMIT {
-                failures.push(format!("{shown}: took {took:.2?} (limit {LIMIT:?})"));
+/// In the child: runs every file of `fuzz/<kind>/<target>/`, writing `begin FILE`, then
+/// `end NANOS FILE` or `panic FILE: MESSAGE`, a line each, to stdout as it goes. A panic counts
+/// even where the library catches it (the default hook would have printed it to the user):
+/// a hook records every one. The inputs run on a thread with the main thread's 8 MiB stack,
+/// as in `soma` and under libFuzzer.
+#[test]
+fn fuzz_replay_child() {
+    let Ok(order) = std::env::var(CHILD) else {
+        return; // only the child replays
+    };
+    let (kind, name) = order.split_once('/').expect("CHILD is <kind>/<target>");
+    let t = targets::TARGETS
+        .iter()
+        .find(|t| t.name == name)
+        .expect("a target");
+    let dir = fuzz_dir().join(kind).join(name);
+    let prefix = format!("fuzz/{kind}/{name}");
+    let panics = std::sync::Arc::new(std::sync::Mutex::new(Vec::<String>::new()));
+    let seen = panics.clone();
+    std::panic::set_hook(Box::new(move |info| {
+        seen.lock()
+            .unwrap()
+            .push(info.to_string().replace('\n', " "));
+    }));
+    std::thread::Builder::new()
+        .stack_size(8 << 20)
+        .spawn(move || {
+            let mut out = std::io::stdout().lock();
+            for path in files(&dir) {
+                let shown = format!("{prefix}/{}", path.file_name().unwrap().to_string_lossy());
+                let bytes = std::fs::read(&path).expect("a readable corpus file");
+                writeln!(out, "begin {shown}").unwrap();
+                out.flush().unwrap();
+                let start = Instant::now();
+                let _ = catch_unwind(AssertUnwindSafe(|| (t.run)(&bytes)));
+                let took = start.elapsed();
+                let caught = std::mem::take(&mut *panics.lock().unwrap());
+                match caught.first() {
+                    None => writeln!(out, "end {} {shown}", took.as_nanos()).unwrap(),
+                    Some(p) => writeln!(out, "panic {shown}: {p}").unwrap(),
+                }
+                out.flush().unwrap();
             }
-            if slowest.as_ref().map_or(true, |(d, _)| took > *d) {
-                slowest = Some((took, shown));
+        })
+        .unwrap()
+        .join()
+        .unwrap();
+}
+
+/// What a replay of one folder found.
+#[derive(Default)]
+struct Replay {
+    files: usize,
+    failures: Vec<String>,
+    slowest: Option<(Duration, String)>,
+}
+
+/// Replays `fuzz/<kind>/<target>/` in a child process.
+fn replay_folder(kind: &str, name: &str) -> Replay {
+    let mut r = Replay::default();
+    if files(&fuzz_dir().join(kind).join(name)).is_empty() {
+        return r;
+    }
+    let mut child = Command::new(std::env::current_exe().unwrap())
+        .args([
+            "--exact",
+            "fuzz_replay_child",
+            "--nocapture",
+            "--test-threads=1",
+        ])
+        .env(CHILD, format!("{kind}/{name}"))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the test binary runs again");
+    let stdout = child.stdout.take().unwrap();
+    let (tx, rx) = mpsc::channel();
+    std::thread::spawn(move || {
+        for line in BufReader::new(stdout).lines() {
+            if tx.send(line.unwrap_or_default()).is_err() {
+                break;
             }
         }
-        if let Some((d, f)) = slowest {
+    });
+    let mut current: Option<String> = None;
+    loop {
+        match rx.recv_timeout(HANG) {
+            Ok(line) => {
+                if let Some(f) = line.strip_prefix("begin ") {
+                    current = Some(f.to_string());
+                } else if let Some(rest) = line.strip_prefix("end ") {
+                    let (nanos, f) = rest.split_once(' ').unwrap();
+                    let took = Duration::from_nanos(nanos.parse().unwrap());
+                    r.files += 1;
+                    if took > LIMIT {
+                        r.failures
+                            .push(format!("{f}: took {took:.2?} (limit {LIMIT:?})"));
+                    }
+                    if r.slowest.as_ref().map_or(true, |(d, _)| took > *d) {
+                        r.slowest = Some((took, f.to_string()));
+                    }
+                    current = None;
+                } else if let Some(rest) = line.strip_prefix("panic ") {
+                    r.files += 1;
+                    r.failures.push(format!("{rest} (panicked)"));
+                    current = None;
+                }
+            }
+            Err(mpsc::RecvTimeoutError::Timeout) => {
+                let _ = child.kill();
+                r.failures.push(format!(
+                    "{}: still running after {HANG:?}",
+                    current
+                        .take()
+                        .unwrap_or_else(|| format!("fuzz/{kind}/{name}"))
+                ));
+                break;
+            }
+            Err(mpsc::RecvTimeoutError::Disconnected) => break,
+        }
+    }
+    let output = child.wait_with_output().expect("the child ends");
+    if let Some(f) = current {
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        let last = stderr.lines().rev().find(|l| !l.trim().is_empty());
+        r.failures.push(format!(
+            "{f}: took the process down ({}): {}",
+            output.status,
+            last.unwrap_or("")
+        ));
+    } else if !output.status.success() && r.failures.is_empty() {
+        r.failures.push(format!(
+            "fuzz/{kind}/{name}: the replay failed ({})",
+            output.status
+        ));
+    }
+    r
+}
+
+/// Replays every target's folder of `kind`; prints each target's slowest input
+/// (`slowest <kind> <target>: <time> <file>`, which scripts/fuzz.sh reads).
+fn replay(kind: &str) -> (usize, Vec<String>) {
+    let mut count = 0;
+    let mut failures = Vec::new();
+    for t in targets::TARGETS {
+        let r = replay_folder(kind, t.name);
+        count += r.files;
+        failures.extend(r.failures);
+        if let Some((d, f)) = r.slowest {
             eprintln!("slowest {kind} {}: {d:.2?} {f}", t.name);
         }
     }
@@ -86,11 +209,14 @@ fn replay(kind: &str) -> (usize, Vec<String>) {
 
 #[test]
 fn fuzz_corpus_replays_without_panic_or_timeout() {
+    if std::env::var(CHILD).is_ok() {
+        return;
+    }
     let (count, failures) = replay("corpus");
     assert!(count > 0, "no corpus files under fuzz/corpus");
     assert!(
         failures.is_empty(),
-        "{} of {count} corpus inputs failed:\n{}",
+        "{} corpus inputs fail:\n{}",
         failures.len(),
         failures.join("\n")
     );
@@ -98,17 +224,21 @@ fn fuzz_corpus_replays_without_panic_or_timeout() {
 
 #[test]
 fn fuzz_regressions_replay_without_panic_or_timeout() {
+    if std::env::var(CHILD).is_ok() {
+        return;
+    }
     let (count, failures) = replay("regressions");
     assert!(
         failures.is_empty(),
-        "{} of {count} saved crashes fail again:\n{}",
+        "{} of the saved crashes fail again:\n{}",
         failures.len(),
         failures.join("\n")
     );
+    eprintln!("{count} saved crashes replayed");
 }
 
-/// Every target has a seeded corpus and a cargo-fuzz binary, and every corpus or regression
-/// folder belongs to a target (a folder no target reads would never be replayed).
+/// Every target has a seeded corpus and a cargo-fuzz binary that runs it, and every corpus or
+/// regression folder belongs to a target (a folder no target reads would never be replayed).
 #[test]
 fn fuzz_targets_corpus_folders_and_binaries_agree() {
     let names: BTreeSet<String> = targets::TARGETS
