@@ -80,6 +80,10 @@ fn fuzz_replay_child() {
         .stack_size(8 << 20)
         .spawn(move || {
             let mut out = std::io::stdout().lock();
+            // Once before the timed inputs: the target's one-time set-up (the built-in model
+            // it reads against, the fixed motion of a mapping target) is not an input's time.
+            let _ = catch_unwind(AssertUnwindSafe(|| (t.run)(b"")));
+            panics.lock().unwrap().clear();
             for path in files(&dir) {
                 let shown = format!("{prefix}/{}", path.file_name().unwrap().to_string_lossy());
                 let bytes = std::fs::read(&path).expect("a readable corpus file");

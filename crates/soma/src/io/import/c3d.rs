@@ -38,8 +38,47 @@ fn unit_scale(units: &str) -> Option<f64> {
     }
 }
 
+/// The header's frames (words 4 and 5: first and last frame) times its points (word 2) must
+/// fit in the file: c3dio allocates that many points before it reads any data (a 7 kB file
+/// whose header says 22 786 frames of 16 420 points took 2 GB and 13 s in it), and a file
+/// shorter than its header's points is truncated. Each point of a frame takes at least 8
+/// bytes (four 16-bit integers). The word order is the processor's (byte 4 of the parameter
+/// section: 84 Intel, 85 DEC, 86 MIPS, big-endian); a header this cannot read is left to c3dio.
+fn check_header_size(bytes: &[u8]) -> Result<(), String> {
+    let Some(block) = usize::from(*bytes.first().unwrap_or(&0)).checked_sub(1) else {
+        return Ok(());
+    };
+    let (Some(&processor), true) = (bytes.get(block * 512 + 3), bytes.len() >= 512) else {
+        return Ok(());
+    };
+    let word = |i: usize| {
+        let b = [bytes[i], bytes[i + 1]];
+        if processor == 86 {
+            u16::from_be_bytes(b)
+        } else {
+            u16::from_le_bytes(b)
+        }
+    };
+    let (points, first, last) = (word(2), word(6), word(8));
+    if last < first {
+        return Err(format!(
+            "the header's last frame {last} is before its first frame {first}"
+        ));
+    }
+    let frames = usize::from(last - first) + 1;
+    let need = frames.saturating_mul(usize::from(points)).saturating_mul(8);
+    if need > bytes.len() {
+        return Err(format!(
+            "the header says {frames} frames of {points} points (at least {need} bytes), but the file has {} bytes (truncated file?)",
+            bytes.len()
+        ));
+    }
+    Ok(())
+}
+
 /// Read the markers of a C3D file from its bytes (`file` names it in messages).
 pub fn parse_c3d(bytes: &[u8], file: &str) -> Result<Markers, ImportError> {
+    check_header_size(bytes).map_err(|m| ImportError::file(file, m))?;
     let parsed = std::panic::catch_unwind(|| c3dio::C3d::from_bytes(bytes).map_err(Box::new));
     let c3d = match parsed {
         Ok(Ok(c)) => c,

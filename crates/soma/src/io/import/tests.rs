@@ -798,3 +798,37 @@ fn c3d_sample_file_reads() {
     }
     assert!(c3d::parse_c3d(b"not a c3d file at all", "x.c3d").is_err());
 }
+
+/// Found by fuzzing (fuzz/regressions/c3d/header-frames-times-points-beyond-file.c3d): a
+/// header claiming 22 786 frames of 16 420 points in a 7 kB file made c3dio allocate 2 GB.
+#[test]
+fn c3d_header_frames_times_points_beyond_the_file_is_an_error() {
+    let mut bytes = PC_INT.to_vec();
+    bytes[2..4].copy_from_slice(&16420u16.to_le_bytes());
+    bytes[8..10].copy_from_slice(&22785u16.to_le_bytes());
+    let start = std::time::Instant::now();
+    let e = c3d::parse_c3d(&bytes, "big.c3d").unwrap_err();
+    assert!(start.elapsed().as_secs_f64() < 0.1);
+    assert_eq!(e.file, "big.c3d");
+    assert!(e.message.contains("16420 points"), "{}", e.message);
+    assert!(e.message.contains("truncated"), "{}", e.message);
+    // The header's last frame before its first.
+    let mut bytes = PC_INT.to_vec();
+    bytes[6..8].copy_from_slice(&5u16.to_le_bytes());
+    bytes[8..10].copy_from_slice(&4u16.to_le_bytes());
+    let e = c3d::parse_c3d(&bytes, "back.c3d").unwrap_err();
+    assert!(
+        e.message
+            .contains("last frame 4 is before its first frame 5"),
+        "{}",
+        e.message
+    );
+    // The sample file itself still fits its header.
+    assert_eq!(
+        c3d::parse_c3d(PC_INT, "pc_int.c3d")
+            .unwrap()
+            .positions
+            .len(),
+        89
+    );
+}
