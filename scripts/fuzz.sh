@@ -14,7 +14,8 @@
 #   FUZZ_KEEP_GOING=1 scripts/fuzz.sh 600 c3d           (libFuzzer -fork=1 -ignore_crashes=1:
 #                                                        save every crash and go on, for a
 #                                                        target with a known open crash)
-#   scripts/fuzz.sh --cmin [TARGET...]                  (minimise the saved corpora)
+#   scripts/fuzz.sh --cmin [TARGET...]                  (minimise the saved corpora: the
+#                                                        fewest files that cover the same edges)
 #
 # CI never runs this (it needs nightly): `cargo test --workspace` replays the saved corpus and
 # regressions on stable (crates/soma/tests/fuzz_replay.rs).
@@ -75,7 +76,7 @@ seed() {
 if [ "$cmin" = 1 ]; then
   for t in $targets; do
     echo "== cmin $t"
-    (cd fuzz && cargo +nightly fuzz cmin --sanitizer "$sanitizer" --debug-assertions "$t" "corpus/$t" -- -timeout=1 -rss_limit_mb=2048)
+    (cd fuzz && cargo +nightly fuzz cmin --sanitizer "$sanitizer" --debug-assertions "$t" "corpus/$t" -- -timeout=1 -rss_limit_mb=2048 -use_counters=0 -set_cover_merge=1)
   done
   exit 0
 fi

@@ -221,9 +221,9 @@ fn fixed_motions() -> &'static (Storage, Bvh) {
 /// `.mot` (what [`parse_motion`] does with a mapping, without re-reading the motion).
 pub fn storage_mapping(data: &[u8]) {
     if let Some(t) = text(data) {
-        let model = default_model();
-        let r = CoordinateMapping::parse(t, "fuzz-mapping.toml")
-            .and_then(|m| m.apply(model, &fixed_motions().0));
+        let (model, (table, _)) = (default_model(), fixed_motions());
+        let r =
+            CoordinateMapping::parse(t, "fuzz-mapping.toml").and_then(|m| m.apply(model, table));
         report(r.map(|m| m.validate(model).map_err(|e| e.to_string())));
     }
 }
@@ -232,10 +232,10 @@ pub fn storage_mapping(data: &[u8]) {
 /// (CLI default scale and axes).
 pub fn bvh_mapping(data: &[u8]) {
     if let Some(t) = text(data) {
-        let model = default_model();
+        let (model, (_, bvh)) = (default_model(), fixed_motions());
         let o = ImportOptions::default();
         let r = SkeletonMapping::parse(t, "fuzz-mapping.toml")
-            .and_then(|m| m.apply(model, &fixed_motions().1, o.scale, o.bvh_axes));
+            .and_then(|m| m.apply(model, bvh, o.scale, o.bvh_axes));
         report(r.map(|m| m.validate(model).map_err(|e| e.to_string())));
     }
 }
