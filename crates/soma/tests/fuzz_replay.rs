@@ -22,6 +22,8 @@ const LIMIT: Duration = Duration::from_secs(1);
 const HANG: Duration = Duration::from_secs(20);
 /// The child's order: replay `<kind>/<target>`.
 const CHILD: &str = "SOMA_FUZZ_REPLAY_CHILD";
+/// The child's files to skip (those before the one that took the last child down).
+const SKIP: &str = "SOMA_FUZZ_REPLAY_SKIP";
 
 fn fuzz_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz")
@@ -34,7 +36,7 @@ fn files(dir: &Path) -> Vec<PathBuf> {
     };
     let mut v: Vec<PathBuf> = rd
         .map(|e| e.expect("a readable folder entry").path())
-        .filter(|p| p.is_file() && !p.file_name().is_some_and(|n| n == ".gitkeep"))
+        .filter(|p| p.is_file() && p.file_name() != Some(std::ffi::OsStr::new(".gitkeep")))
         .collect();
     v.sort();
     v
@@ -80,11 +82,14 @@ fn fuzz_replay_child() {
         .stack_size(8 << 20)
         .spawn(move || {
             let mut out = std::io::stdout().lock();
+            // The harness has written `test fuzz_replay_child ... ` without a line end.
+            writeln!(out).unwrap();
             // Once before the timed inputs: the target's one-time set-up (the built-in model
             // it reads against, the fixed motion of a mapping target) is not an input's time.
             let _ = catch_unwind(AssertUnwindSafe(|| (t.run)(b"")));
             panics.lock().unwrap().clear();
-            for path in files(&dir) {
+            let skip = std::env::var(SKIP).map_or(0, |s| s.parse().unwrap());
+            for path in files(&dir).into_iter().skip(skip) {
                 let shown = format!("{prefix}/{}", path.file_name().unwrap().to_string_lossy());
                 let bytes = std::fs::read(&path).expect("a readable corpus file");
                 writeln!(out, "begin {shown}").unwrap();
@@ -113,12 +118,25 @@ struct Replay {
     slowest: Option<(Duration, String)>,
 }
 
-/// Replays `fuzz/<kind>/<target>/` in a child process.
+/// Replays `fuzz/<kind>/<target>/` in child processes: one, and after a file that takes it
+/// down, another from the next file on.
 fn replay_folder(kind: &str, name: &str) -> Replay {
     let mut r = Replay::default();
-    if files(&fuzz_dir().join(kind).join(name)).is_empty() {
-        return r;
+    let total = files(&fuzz_dir().join(kind).join(name)).len();
+    let mut done = 0;
+    while done < total {
+        let before = done;
+        replay_from(kind, name, &mut done, &mut r);
+        if done == before {
+            break; // the child failed before its first file (reported)
+        }
     }
+    r
+}
+
+/// One child replaying `fuzz/<kind>/<target>/` from file `done` on; counts the files it got
+/// through in `done` (a file that took it down counts).
+fn replay_from(kind: &str, name: &str, done: &mut usize, r: &mut Replay) {
     let mut child = Command::new(std::env::current_exe().unwrap())
         .args([
             "--exact",
@@ -127,6 +145,7 @@ fn replay_folder(kind: &str, name: &str) -> Replay {
             "--test-threads=1",
         ])
         .env(CHILD, format!("{kind}/{name}"))
+        .env(SKIP, done.to_string())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
@@ -146,6 +165,7 @@ fn replay_folder(kind: &str, name: &str) -> Replay {
             Ok(line) => {
                 if let Some(f) = line.strip_prefix("begin ") {
                     current = Some(f.to_string());
+                    *done += 1;
                 } else if let Some(rest) = line.strip_prefix("end ") {
                     let (nanos, f) = rest.split_once(' ').unwrap();
                     let took = Duration::from_nanos(nanos.parse().unwrap());
@@ -154,7 +174,7 @@ fn replay_folder(kind: &str, name: &str) -> Replay {
                         r.failures
                             .push(format!("{f}: took {took:.2?} (limit {LIMIT:?})"));
                     }
-                    if r.slowest.as_ref().map_or(true, |(d, _)| took > *d) {
+                    if !matches!(&r.slowest, Some((d, _)) if *d >= took) {
                         r.slowest = Some((took, f.to_string()));
                     }
                     current = None;
@@ -180,7 +200,11 @@ fn replay_folder(kind: &str, name: &str) -> Replay {
     let output = child.wait_with_output().expect("the child ends");
     if let Some(f) = current {
         let stderr = String::from_utf8_lossy(&output.stderr);
-        let last = stderr.lines().rev().find(|l| !l.trim().is_empty());
+        let last = stderr
+            .lines()
+            .find(|l| l.contains("memory allocation of") || l.contains("fatal runtime error"))
+            .or_else(|| stderr.lines().rev().find(|l| !l.trim().is_empty()));
+        r.files += 1;
         r.failures.push(format!(
             "{f}: took the process down ({}): {}",
             output.status,
@@ -192,7 +216,6 @@ fn replay_folder(kind: &str, name: &str) -> Replay {
             output.status
         ));
     }
-    r
 }
 
 /// Replays every target's folder of `kind`; prints each target's slowest input

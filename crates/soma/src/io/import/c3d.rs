@@ -43,7 +43,8 @@ fn unit_scale(units: &str) -> Option<f64> {
 /// whose header says 22 786 frames of 16 420 points took 2 GB and 13 s in it), and a file
 /// shorter than its header's points is truncated. Each point of a frame takes at least 8
 /// bytes (four 16-bit integers). The word order is the processor's (byte 4 of the parameter
-/// section: 84 Intel, 85 DEC, 86 MIPS, big-endian); a header this cannot read is left to c3dio.
+/// section: 84 Intel, 85 DEC, 86 MIPS, big-endian); a header this cannot read, or a file without
+/// the C3D key (0x50 in byte 2) and a processor, is left to c3dio.
 fn check_header_size(bytes: &[u8]) -> Result<(), String> {
     let Some(block) = usize::from(*bytes.first().unwrap_or(&0)).checked_sub(1) else {
         return Ok(());
@@ -51,6 +52,9 @@ fn check_header_size(bytes: &[u8]) -> Result<(), String> {
     let (Some(&processor), true) = (bytes.get(block * 512 + 3), bytes.len() >= 512) else {
         return Ok(());
     };
+    if bytes[1] != 0x50 || !(84..=86).contains(&processor) {
+        return Ok(()); // not a C3D header (no 0x50 key, no processor): c3dio says so
+    }
     let word = |i: usize| {
         let b = [bytes[i], bytes[i + 1]];
         if processor == 86 {
