@@ -7,7 +7,7 @@
 //! part of `cargo test --workspace`), which includes this file as a module. It may therefore
 //! use only `std` and `soma`. See docs/fuzzing.md.
 //!
-//! A new target (say a TRC reader) is its function here and one entry in [`TARGETS`], plus
+//! A new target is its function here and one entry in [`TARGETS`], plus
 //! the three-line binary `fuzz/fuzz_targets/<name>.rs` and its `[[bin]]` in `fuzz/Cargo.toml`;
 //! the replay test checks that these agree.
 
@@ -19,6 +19,7 @@ use soma::io::import::c3d::parse_c3d;
 use soma::io::import::mapping::CoordinateMapping;
 use soma::io::import::skeleton::SkeletonMapping;
 use soma::io::import::storage::{parse_storage, Storage};
+use soma::io::import::trc::parse_trc_bytes;
 use soma::io::import::{parse_motion, ImportOptions, MotionFormat};
 use soma::model::file::{parse_model, Syntax};
 use soma::model::Model;
@@ -85,6 +86,10 @@ pub const TARGETS: &[Target] = &[
     Target {
         name: "c3d",
         run: c3d,
+    },
+    Target {
+        name: "trc",
+        run: trc,
     },
 ];
 
@@ -244,6 +249,19 @@ pub fn bvh_mapping(data: &[u8]) {
 /// writes from them.
 pub fn c3d(data: &[u8]) {
     match parse_c3d(data, "fuzz.c3d") {
+        Ok(m) => {
+            black_box(m.visible_counts());
+            black_box(m.to_csv());
+            black_box(m.to_trc("fuzz.trc"));
+        }
+        Err(e) => report::<(), _>(Err(e)),
+    }
+}
+
+/// A TRC marker file (`soma import FILE.trc`): read the markers, then what `soma import`
+/// prints and writes from them.
+pub fn trc(data: &[u8]) {
+    match parse_trc_bytes(data, "fuzz.trc") {
         Ok(m) => {
             black_box(m.visible_counts());
             black_box(m.to_csv());

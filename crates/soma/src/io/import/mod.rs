@@ -127,6 +127,16 @@ pub(crate) fn utf8_text(bytes: Vec<u8>, shown: &str) -> Result<String, ImportErr
     })
 }
 
+/// The panics [`catch_quietly`] has caught in this process ([`caught_panics`]).
+static CAUGHT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+/// How many panics of third-party parsers (`c3dio`) soma has caught and turned into errors
+/// since the process started. Each is a malformed input the parser itself does not refuse
+/// cleanly; the fuzz targets and their replay test count a caught panic as a failure.
+pub fn caught_panics() -> u64 {
+    CAUGHT.load(std::sync::atomic::Ordering::Relaxed)
+}
+
 thread_local! {
     /// Set while [`catch_quietly`] runs its closure on this thread.
     static QUIET: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
@@ -152,6 +162,9 @@ pub(crate) fn catch_quietly<R>(
     let was = QUIET.with(|q| q.replace(true));
     let r = std::panic::catch_unwind(f);
     QUIET.with(|q| q.set(was));
+    if r.is_err() {
+        CAUGHT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    }
     r
 }
 
