@@ -395,3 +395,21 @@ fn pose_root_position_1e300_is_an_error() {
     );
     assert!(!e.contains("not a finite number"), "{e}");
 }
+
+#[cfg(unix)]
+#[test]
+fn import_dev_zero_is_an_error() {
+    // Motion and marker files go through the same reader, with its 2 GiB cap on recorded data.
+    let d = folder("import-devzero");
+    for ext in ["bvh", "mot", "c3d", "trc"] {
+        let link = d.join(format!("zero.{ext}"));
+        let _ = std::fs::remove_file(&link);
+        std::os::unix::fs::symlink("/dev/zero", &link).unwrap();
+        let name = format!("zero.{ext}");
+        let e = fails(&d, &["import", &name]);
+        assert!(e.contains("a device, not a regular file"), "{ext}: {e}");
+    }
+    let e = fails(&d, &["view", "--motion", "zero.bvh"]);
+    assert!(e.contains("not a regular file"), "{e}");
+    let _ = std::fs::remove_dir_all(&d);
+}

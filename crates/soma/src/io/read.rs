@@ -15,6 +15,10 @@ use thiserror::Error;
 /// 64 MiB, far above any real one (the built-in models are about 20 KiB).
 pub const TEXT_CAP: u64 = 64 * 1024 * 1024;
 
+/// The cap on a recorded file (motion, marker and results files: `.mot`/`.sto`, BVH, C3D,
+/// TRC, a results folder's files): 2 GiB, above an hour of full-body capture at 1 kHz.
+pub const DATA_CAP: u64 = 2 * 1024 * 1024 * 1024;
+
 /// Why a user's file cannot be read. The message does not repeat the file name: the reader's
 /// error names it.
 #[derive(Debug, Clone, PartialEq, Eq, Error)]

@@ -5,6 +5,7 @@
 //! file, for plots.
 
 use super::ViewError;
+use crate::io::read::{read_text, DATA_CAP, TEXT_CAP};
 use crate::kinematics::{coordinate_names, Configuration};
 use crate::model::file::{content_hash, parse_model, Syntax, BUILTIN_PREFIX};
 use crate::model::Model;
@@ -64,7 +65,7 @@ pub const CSV_FILES: [&str; 5] = [
 /// Read a CSV file of the folder's format: a header of names, then rows of numbers, all of the
 /// header's length.
 pub fn read_table(path: &Path) -> Result<Table, ViewError> {
-    let text = std::fs::read_to_string(path).map_err(|e| ViewError::Io {
+    let text = read_text(path, DATA_CAP).map_err(|e| ViewError::Io {
         path: path.to_path_buf(),
         message: e.to_string(),
     })?;
@@ -138,7 +139,7 @@ pub fn read_results(dir: &Path) -> Result<ResultsFolder, ViewError> {
     let (mut model, mut scenario, mut model_source, mut model_hash) = (None, None, None, None);
     let summary = dir.join("summary.json");
     if summary.is_file() {
-        let text = std::fs::read_to_string(&summary).map_err(|e| ViewError::Io {
+        let text = read_text(&summary, TEXT_CAP).map_err(|e| ViewError::Io {
             path: summary.clone(),
             message: e.to_string(),
         })?;
@@ -208,7 +209,7 @@ impl ResultsFolder {
             }
             None => {
                 let path = Path::new(source);
-                let text = std::fs::read_to_string(path).map_err(|e| {
+                let text = read_text(path, TEXT_CAP).map_err(|e| {
                         refuse(format!(
                             "the run's model file {source} (run.model_source) cannot be read: {e}; give the model to draw explicitly (soma view MODEL --result DIR)"
                         ))

@@ -246,6 +246,22 @@ fn check_layout(bytes: &[u8], file: &str) -> Result<(), ImportError> {
             ),
         )
     })?;
+    // A parameter's data size is the product of its dimensions times its type's size, which
+    // the parser multiplies unchecked (found by fuzzing: 1 byte dimensions multiplying past
+    // 2^64 panicked with overflow checks on and wrapped without them): a size larger than the
+    // whole file cannot be a parameter's.
+    if let Some(q) = params.iter().find(|q| {
+        q.count
+            .checked_mul(usize::from(q.kind.unsigned_abs()))
+            .is_none_or(|size| size > len)
+    }) {
+        let g = groups.iter().rev().find(|g| g.0 == q.group_id.abs());
+        return bad(format!(
+            "parameter {}:{}: its dimensions give more data than the file holds (a corrupt parameter record)",
+            g.map_or("?", |g| g.1.as_str()),
+            q.name
+        ));
+    }
     let group = |name: &str| groups.iter().rev().find(|g| g.1 == name).map(|g| g.0);
     let find = |g: &str, n: &str| {
         let id = group(g)?;
@@ -384,10 +400,7 @@ pub fn parse_c3d(bytes: &[u8], file: &str) -> Result<Markers, ImportError> {
 
 /// Read the markers of a C3D file.
 pub fn load_c3d(path: &Path) -> Result<Markers, ImportError> {
-    let shown = path.display().to_string();
-    let bytes =
-        std::fs::read(path).map_err(|e| ImportError::file(&shown, format!("cannot read: {e}")))?;
-    parse_c3d(&bytes, &shown)
+    parse_c3d(&super::read_bytes(path)?, &path.display().to_string())
 }
 
 impl Markers {

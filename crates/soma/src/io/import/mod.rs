@@ -107,10 +107,14 @@ impl Default for ImportOptions {
 
 /// Read a file's text, as an [`ImportError`] on failure.
 pub(crate) fn read_text(path: &Path) -> Result<String, ImportError> {
-    let shown = path.display().to_string();
-    let bytes =
-        std::fs::read(path).map_err(|e| ImportError::file(&shown, format!("cannot read: {e}")))?;
-    utf8_text(bytes, &shown)
+    utf8_text(read_bytes(path)?, &path.display().to_string())
+}
+
+/// Read a recorded file's bytes by the one reader of user files ([`crate::io::read`]: regular
+/// files only, at most [`DATA_CAP`](crate::io::read::DATA_CAP)), as an [`ImportError`].
+pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>, ImportError> {
+    crate::io::read::read_bytes(path, crate::io::read::DATA_CAP)
+        .map_err(|e| ImportError::file(&path.display().to_string(), format!("cannot read: {e}")))
 }
 
 /// The bytes of a file named `shown` as text: an error at the line of the first byte that is

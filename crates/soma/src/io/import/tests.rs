@@ -1334,3 +1334,27 @@ fn c3d_header_frames_times_points_beyond_the_file_is_an_error() {
         89
     );
 }
+
+/// Found by fuzzing (fuzz/regressions/c3d/c3dio-parameter-dimensions-product-overflow.c3d): a
+/// parameter whose dimensions multiply past 2^64 made c3dio's unchecked product panic (with
+/// overflow checks) or wrap; it is refused before the parser, naming the parameter.
+#[test]
+fn c3d_parameter_dimensions_overflow_is_an_error() {
+    let bytes = include_bytes!(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fuzz/regressions/c3d/c3dio-parameter-dimensions-product-overflow.c3d"
+    ));
+    let before = super::caught_panics();
+    let e = c3d::parse_c3d(bytes, "dims.c3d").unwrap_err();
+    assert_eq!(
+        super::caught_panics(),
+        before,
+        "the parser must not run: {e}"
+    );
+    assert!(
+        e.message
+            .contains("its dimensions give more data than the file holds"),
+        "{}",
+        e.message
+    );
+}
