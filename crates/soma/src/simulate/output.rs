@@ -279,6 +279,9 @@ pub struct EnergySummary {
     pub drift_reference: Option<f64>,
     /// max |E - E0| / reference over the run (relative, dimensionless).
     pub drift_max_rel: Peak,
+    /// max |balance_rel| over the run: the energy balance of `energy.csv` (kinetic +
+    /// potential + elastic + contact + limit + dissipated − E0) / E0 (dimensionless).
+    pub balance_max_rel: Peak,
 }
 
 /// Momenta over the run.
@@ -709,6 +712,7 @@ struct Stats {
     e0: Option<f64>,
     e_last: Option<f64>,
     drift: Peak,
+    balance: Peak,
     h: Peak,
     p: Peak,
     contact_total: Peak,
@@ -852,6 +856,7 @@ impl OutputFolder {
             e0: None,
             e_last: None,
             drift: Peak::default(),
+            balance: Peak::default(),
             h: Peak::default(),
             p: Peak::default(),
             contact_total: Peak::default(),
@@ -1135,6 +1140,7 @@ impl OutputFolder {
         st.com_last = Some(s.mass_center);
         let drift = relative_drift(st.e0, s.energy.total);
         st.drift.update(drift.abs(), t);
+        st.balance.update(s.energy.balance.abs(), t);
         let h = s.angular_momentum.norm();
         st.h.update(h, t);
         st.p.update(s.linear_momentum.norm(), t);
@@ -1227,6 +1233,7 @@ impl OutputFolder {
                 final_total: stats.e_last,
                 drift_reference: stats.e0.map(|e| e.abs().max(DRIFT_FLOOR_J)),
                 drift_max_rel: stats.drift,
+                balance_max_rel: stats.balance,
             },
             momentum: MomentumSummary {
                 angular_max: stats.h,
@@ -1741,6 +1748,11 @@ pub fn summary_text(s: &Summary) -> String {
         "             max relative drift {} (relative to {})",
         peak(&s.energy.drift_max_rel, ""),
         opt(s.energy.drift_reference, "J")
+    );
+    let _ = writeln!(
+        o,
+        "             max |energy balance| {} (energy.csv's balance_rel: stored + dissipated against the start)",
+        peak(&s.energy.balance_max_rel, "")
     );
     let _ = writeln!(
         o,

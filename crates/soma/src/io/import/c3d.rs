@@ -281,6 +281,15 @@ fn check_layout(bytes: &[u8], file: &str) -> Result<(), ImportError> {
             "the header's {analog_per_frame} analog samples per frame are not ANALOG:USED {used} times the {per_channel} samples per channel (header word 10)"
         ));
     }
+    // c3dio unwraps FORCE_PLATFORM:CHANNEL whenever FORCE_PLATFORM:USED is not zero (found by
+    // fuzzing: a panic).
+    if let Some(q) = find("FORCE_PLATFORM", "USED") {
+        if q.data.iter().any(|&b| b != 0) && find("FORCE_PLATFORM", "CHANNEL").is_none() {
+            return bad(
+                "FORCE_PLATFORM:USED is not zero, but there is no FORCE_PLATFORM:CHANNEL parameter (which analog channels the plates use)".to_string(),
+            );
+        }
+    }
     for name in ["FRAMES", "LONG_FRAMES"] {
         if let Some(q) = find("POINT", name) {
             if q.kind == 4 && q.data.len() >= 4 {

@@ -1358,3 +1358,26 @@ fn c3d_parameter_dimensions_overflow_is_an_error() {
         e.message
     );
 }
+
+/// Found by fuzzing (fuzz/regressions/c3d/c3dio-force-platform-channel-missing.c3d): with
+/// FORCE_PLATFORM:USED not zero and no FORCE_PLATFORM:CHANNEL, c3dio unwraps the missing
+/// parameter; it is refused before the parser.
+#[test]
+fn c3d_force_platform_without_channel_is_an_error() {
+    let bytes = include_bytes!(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fuzz/regressions/c3d/c3dio-force-platform-channel-missing.c3d"
+    ));
+    let before = super::caught_panics();
+    let e = c3d::parse_c3d(bytes, "fp.c3d").unwrap_err();
+    assert_eq!(
+        super::caught_panics(),
+        before,
+        "the parser must not run: {e}"
+    );
+    assert!(
+        e.message.contains("no FORCE_PLATFORM:CHANNEL"),
+        "{}",
+        e.message
+    );
+}
