@@ -85,62 +85,92 @@ struct RawParameter<'a> {
 }
 
 /// The groups (id → name) and parameters of a parameter section, walked as the `c3dio` crate
-/// walks it (records from byte 4, each pointing at the next), stopping quietly at anything
-/// malformed (the parser then reports it). Linear in the section's size: a record that points
-/// back to itself or before it is an `Err` with its offset (the parser would walk it forever,
-/// its tables growing without bound).
+/// walks it (records from byte 4, each pointing at the next, until a group id of 0 or the
+/// section's end). The parser indexes the section without bounds checks, so every read it
+/// would make is checked here first: a record whose name, pointer, dimensions or description
+/// runs past the section, or a name length or group id of -128 (which it negates; a name
+/// length of -128 would step the walk back, forever in a loop, its tables growing without
+/// bound) is an `Err` with the record's offset and what is wrong. Where the parser itself
+/// returns an error (an unknown data type, data past the section) the walk stops quietly and
+/// the parser reports it. Linear in the section's size.
 #[allow(clippy::type_complexity)]
 fn walk_parameters(
     section: &[u8],
     proc: Processor,
-) -> Result<(Vec<(i8, String)>, Vec<RawParameter<'_>>), usize> {
+) -> Result<(Vec<(i8, String)>, Vec<RawParameter<'_>>), (usize, &'static str)> {
     let (mut groups, mut params) = (Vec::new(), Vec::new());
-    // Offsets as the parser computes them (it is built without overflow checks in release:
-    // a name length of -128 reads no name and steps back 128 bytes), each read through
-    // `get`, so that a position off the section ends the walk.
+    let len = section.len();
+    // `section[at..at + n]`, or the error of a record at `i` running past the section.
+    let get = |at: usize, n: usize, i: usize, what: &'static str| {
+        at.checked_add(n)
+            .and_then(|end| section.get(at..end))
+            .ok_or((i, what))
+    };
     let mut i = 4usize;
-    while let (Some(&nc), Some(&id)) = (section.get(i), section.get(i.wrapping_add(1))) {
-        let (nc, id) = (nc as i8, id as i8);
+    while i + 1 < len {
+        let (nc, id) = (section[i] as i8, section[i + 1] as i8);
         if id == 0 {
             break;
         }
-        let n = if nc == i8::MIN {
-            0
-        } else {
-            usize::from(nc.unsigned_abs())
-        };
-        let name_at = i.wrapping_add(2);
-        let Some(name) = section.get(name_at..name_at.wrapping_add(n)) else {
-            break;
-        };
+        if nc == i8::MIN || id == i8::MIN {
+            return Err((i, "a name length or group id of -128"));
+        }
+        let name = get(
+            i + 2,
+            usize::from(nc.unsigned_abs()),
+            i,
+            "its name runs past the parameter section",
+        )?;
         let name = String::from_utf8_lossy(name).into_owned();
-        let at = name_at.wrapping_add(nc.wrapping_abs() as isize as usize);
-        let Some(next) = section.get(at..at.wrapping_add(2)) else {
-            break;
-        };
-        let next = usize::from(proc.u16(next));
-        if id < 0 {
-            groups.push((id.wrapping_abs(), name));
-        } else if let (Some(&kind), Some(&nd)) = (
-            section.get(at.wrapping_add(2)),
-            section.get(at.wrapping_add(3)),
-        ) {
-            let kind = kind as i8;
-            let dims_at = at.wrapping_add(4);
-            let dims = section
-                .get(dims_at..dims_at.wrapping_add(usize::from(nd)))
-                .unwrap_or(&[]);
+        let at = i + 2 + usize::from(nc.unsigned_abs());
+        let next = usize::from(proc.u16(get(
+            at,
+            2,
+            i,
+            "its pointer to the next record runs past the parameter section",
+        )?));
+        let description_at = if id < 0 {
+            groups.push((id.abs(), name));
+            at + 2
+        } else {
+            let head = get(
+                at + 2,
+                2,
+                i,
+                "its data type and dimensions run past the parameter section",
+            )?;
+            let (kind, nd) = (head[0] as i8, usize::from(head[1]));
+            if ![-1, 1, 2, 4].contains(&kind) {
+                break; // the parser refuses the data type
+            }
+            let dims = get(
+                at + 4,
+                nd,
+                i,
+                "its dimensions run past the parameter section",
+            )?;
             let count = dims
                 .iter()
                 .filter(|&&d| d != 0 && (kind == -1 || d != 1))
                 .try_fold(1usize, |c, &d| c.checked_mul(usize::from(d)))
                 .unwrap_or(usize::MAX);
-            let start = dims_at.wrapping_add(usize::from(nd));
+            let start = at + 4 + nd;
             let size = count.saturating_mul(usize::from(kind.unsigned_abs()));
-            let data = start
+            let Some(data) = start
                 .checked_add(size)
                 .and_then(|end| section.get(start..end))
-                .unwrap_or(&[]);
+            else {
+                // The parser refuses data past the section, unless its size overflows, which
+                // check_layout refuses.
+                params.push(RawParameter {
+                    group_id: id,
+                    name: name.to_ascii_uppercase(),
+                    kind,
+                    count,
+                    data: &[],
+                });
+                break;
+            };
             params.push(RawParameter {
                 group_id: id,
                 name: name.to_ascii_uppercase(),
@@ -148,15 +178,39 @@ fn walk_parameters(
                 count,
                 data,
             });
-        }
-        let following = at.wrapping_add(next);
-        if following <= i {
-            return Err(i);
-        }
-        i = following;
+            start + size
+        };
+        let n = get(
+            description_at,
+            1,
+            i,
+            "its description length runs past the parameter section",
+        )?[0];
+        get(
+            description_at + 1,
+            usize::from(n),
+            i,
+            "its description runs past the parameter section",
+        )?;
+        // Past this record's name: the walk always moves on (with a name length of -128, the
+        // parser, built without overflow checks, would step back and could loop forever).
+        i = at + next;
     }
     Ok((groups, params))
 }
+
+/// The groups the `c3dio` parser adds when a file lacks them, numbered from the largest group
+/// id up (in an `i8`).
+const C3DIO_REQUIRED_GROUPS: [&str; 8] = [
+    "POINT",
+    "ANALOG",
+    "FORCE_PLATFORM",
+    "EVENT",
+    "EVENT_CONTEXT",
+    "TRIAL",
+    "MANUFACTURER",
+    "SEG",
+];
 
 /// The facts of a C3D file that the `c3dio` crate trusts for its allocations, read and
 /// checked before it sees the file (a header count is never trusted: every frame it
@@ -237,15 +291,25 @@ fn check_layout(bytes: &[u8], file: &str) -> Result<(), ImportError> {
         ));
     }
     // The parameters the parser sizes its tables from (it reads the section from block 2).
-    let (groups, params) = walk_parameters(&bytes[512..512 * (d - 1)], proc).map_err(|at| {
-        ImportError::file(
-            file,
-            format!(
-                "the parameter record at byte {} points back to itself or before it",
-                512 + at + 1
-            ),
-        )
-    })?;
+    let (groups, params) =
+        walk_parameters(&bytes[512..512 * (d - 1)], proc).map_err(|(at, what)| {
+            ImportError::file(
+                file,
+                format!("the parameter record at byte {}: {what}", 512 + at + 1),
+            )
+        })?;
+    // The parser numbers the required groups a file lacks from its largest group id up, in
+    // an i8 (found by fuzzing: an overflow).
+    let missing = C3DIO_REQUIRED_GROUPS
+        .iter()
+        .filter(|r| !groups.iter().any(|g| g.1 == **r))
+        .count();
+    let largest = groups.iter().map(|g| i32::from(g.0)).max().unwrap_or(0);
+    if largest + missing as i32 > i32::from(i8::MAX) {
+        return bad(format!(
+            "group id {largest} leaves no room for the {missing} standard groups the file lacks (group ids are at most 127)"
+        ));
+    }
     // A parameter's data size is the product of its dimensions times its type's size, which
     // the parser multiplies unchecked (found by fuzzing: 1 byte dimensions multiplying past
     // 2^64 panicked with overflow checks on and wrapped without them): a size larger than the

@@ -1114,7 +1114,7 @@ fn c3d_parameter_record_pointing_back_is_an_error() {
         (3180, &126u16.to_le_bytes()),
     ]));
     assert!(
-        m.contains("the parameter record at byte 3307 points back to itself or before it"),
+        m.contains("the parameter record at byte 3307: a name length or group id of -128"),
         "{m}"
     );
 }
@@ -1380,4 +1380,40 @@ fn c3d_force_platform_without_channel_is_an_error() {
         "{}",
         e.message
     );
+}
+
+/// Found by fuzzing (fuzz/regressions/c3d/c3dio-parameter-name-past-the-section.c3d and
+/// c3dio-required-group-id-overflow.c3d): a record whose name runs past the parameter section
+/// (c3dio indexes out of bounds), and a group id of 127 that leaves no room for the standard
+/// groups c3dio adds (its i8 overflows); and every saved crash of the c3d target: each is
+/// refused before the parser runs.
+#[test]
+fn c3d_saved_fuzz_crashes_are_refused_before_the_parser() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/regressions/c3d");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    files.sort();
+    assert!(files.len() >= 17, "{}", files.len());
+    for f in files {
+        let before = super::caught_panics();
+        let r = c3d::parse_c3d(&std::fs::read(&f).unwrap(), "crash.c3d");
+        assert_eq!(
+            super::caught_panics(),
+            before,
+            "{}: c3dio panicked",
+            f.display()
+        );
+        assert!(r.is_err(), "{}", f.display());
+    }
+    let name = |f: &str| {
+        c3d::parse_c3d(&std::fs::read(dir.join(f)).unwrap(), "c.c3d")
+            .unwrap_err()
+            .message
+    };
+    let m = name("c3dio-parameter-name-past-the-section.c3d");
+    assert!(m.contains("runs past the parameter section"), "{m}");
+    let m = name("c3dio-required-group-id-overflow.c3d");
+    assert!(m.contains("leaves no room for the"), "{m}");
 }
