@@ -113,8 +113,12 @@ pub(crate) fn read_text(path: &Path) -> Result<String, ImportError> {
 /// Read a recorded file's bytes by the one reader of user files ([`crate::io::read`]: regular
 /// files only, at most [`DATA_CAP`](crate::io::read::DATA_CAP)), as an [`ImportError`].
 pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>, ImportError> {
-    crate::io::read::read_bytes(path, crate::io::read::DATA_CAP)
-        .map_err(|e| ImportError::file(&path.display().to_string(), format!("cannot read: {e}")))
+    crate::io::read::read_bytes(path, crate::io::read::DATA_CAP).map_err(|e| {
+        ImportError::file(
+            &path.display().to_string(),
+            format!("cannot read the file: {e}"),
+        )
+    })
 }
 
 /// The bytes of a file named `shown` as text: an error at the line of the first byte that is
