@@ -1335,58 +1335,12 @@ fn c3d_header_frames_times_points_beyond_the_file_is_an_error() {
     );
 }
 
-/// Found by fuzzing (fuzz/regressions/c3d/c3dio-parameter-dimensions-product-overflow.c3d): a
-/// parameter whose dimensions multiply past 2^64 made c3dio's unchecked product panic (with
-/// overflow checks) or wrap; it is refused before the parser, naming the parameter.
-#[test]
-fn c3d_parameter_dimensions_overflow_is_an_error() {
-    let bytes = include_bytes!(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../fuzz/regressions/c3d/c3dio-parameter-dimensions-product-overflow.c3d"
-    ));
-    let before = super::caught_panics();
-    let e = c3d::parse_c3d(bytes, "dims.c3d").unwrap_err();
-    assert_eq!(
-        super::caught_panics(),
-        before,
-        "the parser must not run: {e}"
-    );
-    assert!(
-        e.message
-            .contains("its dimensions give more data than the file holds"),
-        "{}",
-        e.message
-    );
-}
-
-/// Found by fuzzing (fuzz/regressions/c3d/c3dio-force-platform-channel-missing.c3d): with
-/// FORCE_PLATFORM:USED not zero and no FORCE_PLATFORM:CHANNEL, c3dio unwraps the missing
-/// parameter; it is refused before the parser.
-#[test]
-fn c3d_force_platform_without_channel_is_an_error() {
-    let bytes = include_bytes!(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../fuzz/regressions/c3d/c3dio-force-platform-channel-missing.c3d"
-    ));
-    let before = super::caught_panics();
-    let e = c3d::parse_c3d(bytes, "fp.c3d").unwrap_err();
-    assert_eq!(
-        super::caught_panics(),
-        before,
-        "the parser must not run: {e}"
-    );
-    assert!(
-        e.message.contains("no FORCE_PLATFORM:CHANNEL"),
-        "{}",
-        e.message
-    );
-}
-
-/// Found by fuzzing (fuzz/regressions/c3d/c3dio-parameter-name-past-the-section.c3d and
-/// c3dio-required-group-id-overflow.c3d): a record whose name runs past the parameter section
-/// (c3dio indexes out of bounds), and a group id of 127 that leaves no room for the standard
-/// groups c3dio adds (its i8 overflows); and every saved crash of the c3d target: each is
-/// refused before the parser runs.
+/// Every saved crash of the c3d fuzz target (fuzz/regressions/c3d/) is refused before the
+/// parser runs; and those this session's runs found, by the rule that refuses each: a record
+/// whose name runs past the parameter section (c3dio indexes out of bounds), a group id that
+/// leaves no room for the standard groups c3dio adds (its i8 overflows), dimensions whose
+/// product overflows (c3dio's unchecked product), FORCE_PLATFORM:USED without
+/// FORCE_PLATFORM:CHANNEL (c3dio unwraps it).
 #[test]
 fn c3d_saved_fuzz_crashes_are_refused_before_the_parser() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/regressions/c3d");
@@ -1412,8 +1366,25 @@ fn c3d_saved_fuzz_crashes_are_refused_before_the_parser() {
             .unwrap_err()
             .message
     };
-    let m = name("c3dio-parameter-name-past-the-section.c3d");
-    assert!(m.contains("runs past the parameter section"), "{m}");
-    let m = name("c3dio-required-group-id-overflow.c3d");
-    assert!(m.contains("leaves no room for the"), "{m}");
+    for (f, says) in [
+        (
+            "c3dio-parameter-name-past-the-section.c3d",
+            "runs past the parameter section",
+        ),
+        (
+            "c3dio-required-group-id-overflow.c3d",
+            "leaves no room for the",
+        ),
+        (
+            "c3dio-parameter-dimensions-product-overflow.c3d",
+            "its dimensions give more data than the file holds",
+        ),
+        (
+            "c3dio-force-platform-channel-missing.c3d",
+            "no FORCE_PLATFORM:CHANNEL",
+        ),
+    ] {
+        let m = name(f);
+        assert!(m.contains(says), "{f}: {m}");
+    }
 }
