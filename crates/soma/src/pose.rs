@@ -378,7 +378,6 @@ fn json_key(text: &str, key: &str, from: usize) -> Option<usize> {
 fn json_lines(text: &str, raw: &RawPose) -> Lines {
     let mut lines = Lines::default();
     let index = LineIndex::new(text);
-    let line_of = |_: &str, o: usize| index.line(o);
     for k in [
         "format",
         "units",
@@ -398,7 +397,7 @@ fn json_lines(text: &str, raw: &RawPose) -> Lines {
         "gravity",
     ] {
         if let Some(o) = json_key(text, k, 0) {
-            lines.top.insert(k.to_string(), line_of(text, o));
+            lines.top.insert(k.to_string(), index.line(o));
         }
     }
     let keys = |e: Option<&Entries<Vec<f64>>>| -> Vec<String> {
@@ -426,7 +425,7 @@ fn json_lines(text: &str, raw: &RawPose) -> Lines {
         for k in ks {
             match json_key(text, &k, from) {
                 Some(o) => {
-                    v.entry(k).or_default().push(line_of(text, o));
+                    v.entry(k).or_default().push(index.line(o));
                     from = o;
                 }
                 None => break,

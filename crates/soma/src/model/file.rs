@@ -346,16 +346,15 @@ fn toml_lines(text: &str) -> Lines {
         return Lines::default();
     };
     let index = LineIndex::new(text);
-    let line_of = |_: &str, o: usize| index.line(o);
     Lines {
         tolerance: p
             .tolerance
             .get("inertia_rounding")
-            .map(|v| line_of(text, v.span().start)),
+            .map(|v| index.line(v.span().start)),
         units: p
             .units
             .iter()
-            .map(|(k, v)| (k.clone(), line_of(text, v.span().start)))
+            .map(|(k, v)| (k.clone(), index.line(v.span().start)))
             .collect(),
         bodies: p
             .body
@@ -364,9 +363,9 @@ fn toml_lines(text: &str) -> Lines {
                 let fields = b
                     .get_ref()
                     .iter()
-                    .map(|(k, v)| (k.clone(), line_of(text, v.span().start)))
+                    .map(|(k, v)| (k.clone(), index.line(v.span().start)))
                     .collect();
-                (line_of(text, b.span().start), fields)
+                (index.line(b.span().start), fields)
             })
             .collect(),
     }
@@ -401,13 +400,12 @@ fn json_lines(text: &str, count: usize) -> Lines {
     let mut bodies = Vec::new();
     let mut from = 0;
     let index = LineIndex::new(text);
-    let line_of = |_: &str, o: usize| index.line(o);
     for _ in 0..count {
         let Some(i) = text[from..].find("\"number\"") else {
             break;
         };
         let at = from + i;
-        bodies.push((line_of(text, at), BTreeMap::new()));
+        bodies.push((index.line(at), BTreeMap::new()));
         from = at + 8;
     }
     Lines {

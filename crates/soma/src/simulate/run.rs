@@ -78,11 +78,11 @@ fn fitted_step(step: f64, output_rate: f64) -> (f64, usize) {
 /// `output_rate` (Hz): the least that makes a step of at most `step`. As a float, so that an
 /// absurd request does not overflow ([`super::work`] estimates with it).
 pub(crate) fn steps_per_output(step: f64, output_rate: f64) -> f64 {
-    // The tolerance keeps a step that divides the interval up to rounding whole.
-    ((1.0 / output_rate / step) * (1.0 - 1e-12)).ceil().max(1.0)
+    fixed_steps(1.0 / output_rate, step)
 }
 
 /// The number of fixed steps of length `h` (the last one shorter) that end at `duration`, s.
+/// The tolerance keeps a step that divides the duration up to rounding whole.
 pub(crate) fn fixed_steps(duration: f64, h: f64) -> f64 {
     ((duration / h) * (1.0 - 1e-12)).ceil().max(1.0)
 }
