@@ -264,7 +264,7 @@ impl InverseMotion {
     /// body on the body, in the lower body's frame): the columns of `soma simulate`'s
     /// `joint_moments.csv`.
     pub fn moments_csv(&self, model: &Model) -> String {
-        let names = crate::simulate::output::moment_names(
+        let names = crate::model::moment_names(
             &model
                 .bodies()
                 .iter()

@@ -1,7 +1,7 @@
 //! Generalized coordinates and the posture they describe (Huston Table 11.2, Eq. 11.15).
 
 use super::{check_vector, KinematicsError};
-use crate::model::Model;
+use crate::model::{coordinate_names, Model};
 use crate::rotation::{bryant_angles, bryant_matrix, check_rotation_matrix};
 use nalgebra::{Matrix3, Vector3};
 
@@ -12,20 +12,6 @@ pub struct Configuration {
     pub p_OO1_0: Vector3<f64>,
     /// S_JK for each body k at index k-1 (for body 1, S_01), Huston (11.33).
     pub S_JK: Vec<Matrix3<f64>>,
-}
-
-/// The names of the 3N+3 generalized coordinates, in order: `root.x`, `root.y`, `root.z`, then
-/// `<joint>.alpha`, `<joint>.beta`, `<joint>.gamma` for each body (e.g. `left_elbow.beta`).
-/// The same names label the generalized speeds: `root.x` is y1 (velocity of O1 along X), and
-/// `<joint>.alpha` is the first component of that joint's relative angular velocity.
-pub fn coordinate_names(model: &Model) -> Vec<String> {
-    let mut v = vec!["root.x".to_string(), "root.y".into(), "root.z".into()];
-    for b in model.bodies() {
-        for a in ["alpha", "beta", "gamma"] {
-            v.push(format!("{}.{a}", b.joint));
-        }
-    }
-    v
 }
 
 impl Configuration {

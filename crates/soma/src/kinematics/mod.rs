@@ -21,9 +21,10 @@ mod partial;
 mod position;
 mod velocity;
 
+pub use crate::model::coordinate_names;
 pub use acceleration::update_accelerations;
 pub(crate) use acceleration::update_accelerations_unchecked;
-pub use configuration::{coordinate_names, Configuration};
+pub use configuration::Configuration;
 pub use data::Data;
 pub use momentum::{kinetic_energy, momenta, Momenta};
 pub use partial::{

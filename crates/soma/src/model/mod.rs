@@ -7,6 +7,11 @@
 #![allow(non_snake_case)]
 
 pub mod file;
+mod layout;
+pub use layout::{
+    coordinate_names, from_opensim, moment_names, mot_names, speed_names, to_opensim, LayoutError,
+    StateLayout, ANGLE_NAMES,
+};
 
 use crate::inertia::{Inertia, InertiaError, InertiaWarning, Tolerance};
 use crate::topology::{Topology, TopologyError};

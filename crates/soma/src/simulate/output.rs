@@ -31,8 +31,8 @@
 #![allow(non_snake_case)]
 
 use super::record::{Recorder, Sample};
-use crate::kinematics::coordinate_names;
 use crate::model::Model;
+use crate::model::{coordinate_names, moment_names, mot_names, speed_names, to_opensim};
 use nalgebra::Vector3;
 use plotters::prelude::*;
 use serde::Serialize;
@@ -1334,47 +1334,6 @@ impl Recorder for OutputFolder {
 fn relative_drift(e0: Option<f64>, e: f64) -> f64 {
     let e0 = e0.unwrap_or(e);
     (e - e0) / e0.abs().max(DRIFT_FLOOR_J)
-}
-
-/// soma's axes (Huston, ch. 2) are X forward, Y left, Z up; OpenSim's are X forward, Y up,
-/// Z right. So a point (x, y, z) in soma is (x, z, -y) in OpenSim (a rotation of -90 degrees
-/// about X: right-handed both ways).
-fn to_opensim(p: Vector3<f64>) -> Vector3<f64> {
-    Vector3::new(p.x, p.z, -p.y)
-}
-
-/// The .mot column names of q: `root_tx`, `root_ty`, `root_tz` (OpenSim axes), then
-/// `<joint>_alpha`, ... (OpenSim names have no dots).
-fn mot_names(coords: &[String]) -> Vec<String> {
-    let mut v: Vec<String> = ["root_tx", "root_ty", "root_tz"].map(String::from).to_vec();
-    v.extend(coords.iter().skip(3).map(|c| c.replace('.', "_")));
-    v
-}
-
-/// `root.vx_mps`, ..., `<joint>.wx_radps`, ...
-fn speed_names(joints: &[String]) -> Vec<String> {
-    let mut v: Vec<String> = ["root.vx_mps", "root.vy_mps", "root.vz_mps"]
-        .map(String::from)
-        .to_vec();
-    for j in joints {
-        for c in ["wx", "wy", "wz"] {
-            v.push(format!("{j}.{c}_radps"));
-        }
-    }
-    v
-}
-
-/// `root.fx_N`, ..., `<joint>.mx_Nm`, ...
-pub fn moment_names(joints: &[String]) -> Vec<String> {
-    let mut v: Vec<String> = ["root.fx_N", "root.fy_N", "root.fz_N"]
-        .map(String::from)
-        .to_vec();
-    for j in joints {
-        for c in ["mx", "my", "mz"] {
-            v.push(format!("{j}.{c}_Nm"));
-        }
-    }
-    v
 }
 
 /// Write the .mot header (now that nRows is known) and the streamed body into
