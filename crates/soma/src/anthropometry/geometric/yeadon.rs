@@ -354,10 +354,19 @@ fn build(measurements: &Measurements, scale: f64) -> Result<YeadonModel, Measure
         densities: m.density.densities().map(|d| d * scale),
         solids: Vec::with_capacity(40),
     };
+    let (ls0, ls4, zs) = push_torso(&mut b)?;
+    let shoulder_y = push_arms(&mut b, &ls4, &zs)?;
+    let hip_y = push_legs(&mut b, &ls0)?;
+    assemble(m, measurements, b.solids, scale, &zs, shoulder_y, hip_y)
+}
+
+/// The torso and head-neck solids s0..s7 (Yeadon's levels Ls0..Ls8); returns the levels Ls0
+/// and Ls4 (where the hips and shoulders attach) and the heights of Ls0..Ls8 above Ls0, m.
+fn push_torso(b: &mut Builder) -> Result<(Level, Level, [f64; 9]), MeasurementError> {
+    let m = b.m;
     let g = |n: &str| m.get(n);
     let z = |h: f64| Vector3::new(0.0, 0.0, h);
 
-    // Torso.
     let ls0 = b.pw("Ls0p", "Ls0w")?;
     let ls1 = b.pw("Ls1p", "Ls1w")?;
     let ls2 = b.pw("Ls2p", "Ls2w")?;
@@ -425,7 +434,12 @@ fn build(measurements: &Measurements, scale: f64) -> Result<YeadonModel, Measure
         None,
     );
 
-    // Arms: shoulders at Ls4, ±w(Ls4)/2.
+    Ok((ls0, ls4, zs))
+}
+
+/// The arms' solids a0..a6 and b0..b6, the shoulders at Ls4, ±w(Ls4)/2; returns w(Ls4)/2, m.
+fn push_arms(b: &mut Builder, ls4: &Level, zs: &[f64; 9]) -> Result<f64, MeasurementError> {
+    let g = |n: &str| b.m.get(n);
     let shoulder_y = ls4.stadium.width() / 2.0;
     let arm_labels = [
         ["a0", "a1", "a2", "a3", "a4", "a5", "a6"],
@@ -478,10 +492,15 @@ fn build(measurements: &Measurements, scale: f64) -> Result<YeadonModel, Measure
             joint: Vector3::new(0.0, y, zs[4]),
             turn_from: None,
         };
-        push_limb(&mut b, &limb)?;
+        push_limb(b, &limb)?;
     }
 
-    // Legs: hips at Ls0, ±w(Ls0)/4.
+    Ok(shoulder_y)
+}
+
+/// The legs' solids j0..j8 and k0..k8, the hips at Ls0, ±w(Ls0)/4; returns w(Ls0)/4, m.
+fn push_legs(b: &mut Builder, ls0: &Level) -> Result<f64, MeasurementError> {
+    let g = |n: &str| b.m.get(n);
     let hip_y = ls0.stadium.width() / 4.0;
     let thigh_top = Level {
         stadium: Stadium {
@@ -559,9 +578,9 @@ fn build(measurements: &Measurements, scale: f64) -> Result<YeadonModel, Measure
             joint: Vector3::new(0.0, y, 0.0),
             turn_from: Some(5),
         };
-        push_limb(&mut b, &limb)?;
+        push_limb(b, &limb)?;
     }
-    assemble(m, measurements, b.solids, scale, &zs, shoulder_y, hip_y)
+    Ok(hip_y)
 }
 
 /// The rules the values must meet before any solid is made: lengths in order along each
@@ -620,6 +639,27 @@ fn assemble(
         .expect("built-in")
         .expect("the built-in model loads");
     let g = |n: &str| m.get(n);
+    let origin = body_origins(&g, zs, shoulder_y, hip_y);
+    let bodies = yeadon_bodies(m, &template, &solids, &origin)?;
+    let (landmarks, sole) = yeadon_landmarks(m, zs, &origin)?;
+    let info = yeadon_info(m, given, scale, &bodies, landmarks, zs[8] - sole);
+    let model = Model::new(info, bodies).map_err(|e| model_error(m, e.to_string()))?;
+    Ok(YeadonModel {
+        model,
+        solids,
+        density_scale: scale,
+    })
+}
+
+/// The origins in R of bodies 1..=17 (index k; the reference posture, every body frame parallel
+/// to R), m: torso levels on the Z axis, shoulders at (0, ±shoulder_y, Ls4), hips at
+/// (0, ±hip_y, 0), the limb joints below them.
+fn body_origins(
+    g: &dyn Fn(&str) -> f64,
+    zs: &[f64; 9],
+    shoulder_y: f64,
+    hip_y: f64,
+) -> [Vector3<f64>; 18] {
     let z = |h: f64| Vector3::new(0.0, 0.0, h);
     // Body origins in R (reference posture; every body frame parallel to R).
     let mut origin = [Vector3::zeros(); 18];
@@ -640,6 +680,17 @@ fn assemble(
         origin[k + 1] = origin[k] - z(g(&format!("{p}3L")));
         origin[k + 2] = origin[k] - z(g(&format!("{p}5L")));
     }
+    origin
+}
+
+/// The 17 bodies: each the combined mass properties of its solids, named and connected as the
+/// built-in `template`.
+fn yeadon_bodies(
+    m: &Measurements,
+    template: &Model,
+    solids: &[PlacedSolid],
+    origin: &[Vector3<f64>; 18],
+) -> Result<Vec<Body>, MeasurementError> {
     let mut bodies = Vec::with_capacity(17);
     for k in 1..=17 {
         let t = template.body(k).expect("17 bodies");
@@ -672,7 +723,18 @@ fn assemble(
             joint: t.joint.clone(),
         });
     }
-    // Landmarks.
+    Ok(bodies)
+}
+
+/// The landmarks (head top, fingertips, heels, toes) and the lowest point of the soles (the
+/// height in R of the lower heel, m).
+fn yeadon_landmarks(
+    m: &Measurements,
+    zs: &[f64; 9],
+    origin: &[Vector3<f64>; 18],
+) -> Result<(Vec<Landmark>, f64), MeasurementError> {
+    let g = |n: &str| m.get(n);
+    let z = |h: f64| Vector3::new(0.0, 0.0, h);
     let lm = |name: &str, body: usize, p: Vector3<f64>, note: &str| Landmark {
         name: name.to_string(),
         body,
@@ -714,6 +776,18 @@ fn assemble(
             "underside of the toenail level (Lj9/Lk9), the foot turned forward",
         ));
     }
+    Ok((landmarks, sole))
+}
+
+/// The model's name, description and provenance; `stature` is vertex to heel, m.
+fn yeadon_info(
+    m: &Measurements,
+    given: &Measurements,
+    scale: f64,
+    bodies: &[Body],
+    landmarks: Vec<Landmark>,
+    stature: f64,
+) -> ModelInfo {
     let name = given.name.clone().unwrap_or_else(|| "yeadon".to_string());
     let notes = [
         format!("Yeadon's 40 solids (39 stadium solids and a semi-ellipsoid) from {} measurements{}", super::measurements::NAMES.len(), m.file.as_ref().map(|f| format!(" in {f}")).unwrap_or_default()),
@@ -724,8 +798,7 @@ fn assemble(
         "the feet are Yeadon's toes-down feet turned forward about the ankle (docs/measurements.md)".to_string(),
         "I about a stadium's width axis uses the section moment 4 t r^3 / 3 (Yeadon's printed formula and the yeadon package have 4 r t^3 / 3)".to_string(),
     ];
-    let stature = zs[8] - sole;
-    let info = ModelInfo {
+    ModelInfo {
         name: name.clone(),
         description: format!(
             "Yeadon (1990) geometric model of {name} ({} density set), {:.1} kg, vertex to heel {:.3} m",
@@ -743,13 +816,7 @@ fn assemble(
         tolerance: None,
         landmarks,
         root: Default::default(),
-    };
-    let model = Model::new(info, bodies).map_err(|e| model_error(m, e.to_string()))?;
-    Ok(YeadonModel {
-        model,
-        solids,
-        density_scale: scale,
-    })
+    }
 }
 
 fn model_error(m: &Measurements, problem: String) -> MeasurementError {
