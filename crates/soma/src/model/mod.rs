@@ -345,199 +345,237 @@ fn length_out_of_range(field: &str, v: &Vector3<f64>) -> Option<ModelRule> {
     })
 }
 
+/// The model's name is a valid name.
+fn check_model_name(name: &str) -> Result<(), BuildError> {
+    if let Some(problem) = name_problem(name, NameKind::Other) {
+        return Err(BuildError {
+            body: None,
+            name: None,
+            field: Some("name"),
+            rule: ModelRule::BadName {
+                what: "model name",
+                name: name.to_string(),
+                problem,
+            },
+        });
+    }
+    Ok(())
+}
+
+/// The rules of one body (`b`, the (i+1)-th, after `earlier`): numbering, names unique among the
+/// earlier bodies, mass, finite and bounded vectors, a physical inertia within `tol`; returns
+/// the inertia's warnings.
+fn check_body(
+    b: &Body,
+    earlier: &[Body],
+    i: usize,
+    tol: Tolerance,
+) -> Result<Vec<ModelWarning>, BuildError> {
+    let err = |b: &Body, field: Option<&'static str>, rule: ModelRule| BuildError {
+        body: Some(b.number),
+        name: Some(b.name.clone()),
+        field,
+        rule,
+    };
+    if b.number != i + 1 {
+        return Err(err(
+            b,
+            Some("number"),
+            ModelRule::Numbering {
+                found: b.number,
+                expected: i + 1,
+            },
+        ));
+    }
+    if b.name.trim().is_empty() {
+        return Err(err(b, Some("name"), ModelRule::EmptyName));
+    }
+    if let Some(problem) = name_problem(&b.name, NameKind::Body) {
+        return Err(err(
+            b,
+            Some("name"),
+            ModelRule::BadName {
+                what: "body name",
+                name: b.name.clone(),
+                problem,
+            },
+        ));
+    }
+    if let Some(first) = earlier
+        .iter()
+        .find(|o| o.name.trim().eq_ignore_ascii_case(b.name.trim()))
+    {
+        return Err(err(
+            b,
+            Some("name"),
+            ModelRule::DuplicateName {
+                name: b.name.clone(),
+                first: first.number,
+            },
+        ));
+    }
+    if b.joint.trim().is_empty() {
+        // derived below
+    } else if let Some(problem) = name_problem(&b.joint, NameKind::Joint) {
+        return Err(err(
+            b,
+            Some("joint"),
+            ModelRule::BadName {
+                what: "joint name",
+                name: b.joint.clone(),
+                problem,
+            },
+        ));
+    } else if let Some(first) = earlier
+        .iter()
+        .find(|o| o.joint.eq_ignore_ascii_case(&b.joint))
+    {
+        return Err(err(
+            b,
+            Some("joint"),
+            ModelRule::DuplicateJoint {
+                name: b.joint.clone(),
+                first: first.number,
+            },
+        ));
+    }
+    if b.mass.is_nan() || b.mass <= 0.0 {
+        return Err(err(b, Some("mass"), ModelRule::Mass(b.mass)));
+    }
+    if b.mass > MAX_MASS {
+        return Err(err(
+            b,
+            Some("mass"),
+            ModelRule::OutOfRange {
+                field: "mass",
+                value: b.mass,
+                max: MAX_MASS,
+                unit: "kg",
+            },
+        ));
+    }
+    for (field, v) in [("origin", &b.p_OjOk_J), ("mass_center", &b.p_OkGk_K)] {
+        if v.iter().any(|x| !x.is_finite()) {
+            return Err(err(
+                b,
+                Some(field),
+                ModelRule::NotFinite {
+                    field: field.to_string(),
+                },
+            ));
+        }
+        if let Some(rule) = length_out_of_range(field, v) {
+            return Err(err(b, Some(field), rule));
+        }
+    }
+    if let Some(x) = b.I_Gk_K.matrix.iter().find(|x| x.abs() > MAX_INERTIA) {
+        return Err(err(
+            b,
+            Some("inertia"),
+            ModelRule::OutOfRange {
+                field: "inertia entry",
+                value: *x,
+                max: MAX_INERTIA,
+                unit: "kg m^2",
+            },
+        ));
+    }
+    match b.I_Gk_K.check(tol) {
+        Ok(ws) => Ok(ws
+            .into_iter()
+            .map(|w| ModelWarning {
+                body: b.number,
+                warning: w,
+            })
+            .collect()),
+        Err(e) => Err(err(b, Some("inertia"), ModelRule::Inertia(e))),
+    }
+}
+
+/// The tree of the lower body array, its errors naming the body concerned.
+fn topology_of(bodies: &[Body]) -> Result<Topology, BuildError> {
+    let lower: Vec<usize> = bodies.iter().map(|b| b.lower).collect();
+    Topology::from_lower_body_array(&lower).map_err(|e| {
+        let k = match &e {
+            TopologyError::UnknownLower { body, .. }
+            | TopologyError::SelfLoop { body }
+            | TopologyError::NotLowerNumbered { body, .. } => Some(*body),
+            TopologyError::Cycle { cycle } => cycle.first().copied(),
+            TopologyError::FirstNotRoot { .. } => Some(1),
+            TopologyError::Empty => None,
+        };
+        BuildError {
+            body: k,
+            name: k.and_then(|k| bodies.get(k - 1)).map(|b| b.name.clone()),
+            field: Some("lower_body"),
+            rule: ModelRule::Topology(e),
+        }
+    })
+}
+
+/// A joint name derived from the body name where none is given (else `joint<k>`), and each
+/// central inertia symmetrised.
+fn derive_joint_names(bodies: &mut [Body]) {
+    for i in 0..bodies.len() {
+        if bodies[i].joint.trim().is_empty() {
+            let mut name = joint_name_from(&bodies[i].name);
+            if name.is_empty()
+                || name_problem(&name, NameKind::Joint).is_some()
+                || bodies.iter().any(|o| o.joint.eq_ignore_ascii_case(&name))
+            {
+                name = format!("joint{}", bodies[i].number);
+            }
+            bodies[i].joint = name;
+        }
+        bodies[i].I_Gk_K = bodies[i].I_Gk_K.symmetrized();
+    }
+}
+
+/// Each landmark on an existing body, at a finite bounded position, with a unique valid name.
+fn check_landmarks(landmarks: &[Landmark], n: usize) -> Result<(), BuildError> {
+    for (i, l) in landmarks.iter().enumerate() {
+        let problem = if l.body == 0 || l.body > n {
+            Some(format!("body {} does not exist", l.body))
+        } else if l.p_OkP_K.iter().any(|x| !x.is_finite()) {
+            Some("position is not finite".to_string())
+        } else if let Some(r) = length_out_of_range("position", &l.p_OkP_K) {
+            Some(r.to_string())
+        } else if let Some(problem) = name_problem(&l.name, NameKind::Other) {
+            Some(format!("the name {problem}"))
+        } else if landmarks[..i].iter().any(|o| o.name == l.name) {
+            Some("the name is used twice".to_string())
+        } else {
+            None
+        };
+        if let Some(problem) = problem {
+            return Err(BuildError {
+                body: None,
+                name: None,
+                field: Some("landmark"),
+                rule: ModelRule::Landmark {
+                    name: l.name.clone(),
+                    problem,
+                },
+            });
+        }
+    }
+    Ok(())
+}
+
 impl Model {
     /// Build and validate a model. Bodies must be numbered 1..=N in order, each with a
     /// lower-numbered lower body, a positive mass, finite vectors, a unique name and a physical
     /// central inertia (within `info.tolerance`, default exact). Inertias are symmetrised.
     pub fn new(info: ModelInfo, mut bodies: Vec<Body>) -> Result<Model, BuildError> {
         let tol = info.tolerance.unwrap_or(Tolerance::EXACT);
-        if let Some(problem) = name_problem(&info.name, NameKind::Other) {
-            return Err(BuildError {
-                body: None,
-                name: None,
-                field: Some("name"),
-                rule: ModelRule::BadName {
-                    what: "model name",
-                    name: info.name.clone(),
-                    problem,
-                },
-            });
-        }
-        let err = |b: &Body, field: Option<&'static str>, rule: ModelRule| BuildError {
-            body: Some(b.number),
-            name: Some(b.name.clone()),
-            field,
-            rule,
-        };
+        check_model_name(&info.name)?;
         let mut warnings = Vec::new();
         for (i, b) in bodies.iter().enumerate() {
-            if b.number != i + 1 {
-                return Err(err(
-                    b,
-                    Some("number"),
-                    ModelRule::Numbering {
-                        found: b.number,
-                        expected: i + 1,
-                    },
-                ));
-            }
-            if b.name.trim().is_empty() {
-                return Err(err(b, Some("name"), ModelRule::EmptyName));
-            }
-            if let Some(problem) = name_problem(&b.name, NameKind::Body) {
-                return Err(err(
-                    b,
-                    Some("name"),
-                    ModelRule::BadName {
-                        what: "body name",
-                        name: b.name.clone(),
-                        problem,
-                    },
-                ));
-            }
-            if let Some(first) = bodies[..i]
-                .iter()
-                .find(|o| o.name.trim().eq_ignore_ascii_case(b.name.trim()))
-            {
-                return Err(err(
-                    b,
-                    Some("name"),
-                    ModelRule::DuplicateName {
-                        name: b.name.clone(),
-                        first: first.number,
-                    },
-                ));
-            }
-            if b.joint.trim().is_empty() {
-                // derived below
-            } else if let Some(problem) = name_problem(&b.joint, NameKind::Joint) {
-                return Err(err(
-                    b,
-                    Some("joint"),
-                    ModelRule::BadName {
-                        what: "joint name",
-                        name: b.joint.clone(),
-                        problem,
-                    },
-                ));
-            } else if let Some(first) = bodies[..i]
-                .iter()
-                .find(|o| o.joint.eq_ignore_ascii_case(&b.joint))
-            {
-                return Err(err(
-                    b,
-                    Some("joint"),
-                    ModelRule::DuplicateJoint {
-                        name: b.joint.clone(),
-                        first: first.number,
-                    },
-                ));
-            }
-            if b.mass.is_nan() || b.mass <= 0.0 {
-                return Err(err(b, Some("mass"), ModelRule::Mass(b.mass)));
-            }
-            if b.mass > MAX_MASS {
-                return Err(err(
-                    b,
-                    Some("mass"),
-                    ModelRule::OutOfRange {
-                        field: "mass",
-                        value: b.mass,
-                        max: MAX_MASS,
-                        unit: "kg",
-                    },
-                ));
-            }
-            for (field, v) in [("origin", &b.p_OjOk_J), ("mass_center", &b.p_OkGk_K)] {
-                if v.iter().any(|x| !x.is_finite()) {
-                    return Err(err(
-                        b,
-                        Some(field),
-                        ModelRule::NotFinite {
-                            field: field.to_string(),
-                        },
-                    ));
-                }
-                if let Some(rule) = length_out_of_range(field, v) {
-                    return Err(err(b, Some(field), rule));
-                }
-            }
-            if let Some(x) = b.I_Gk_K.matrix.iter().find(|x| x.abs() > MAX_INERTIA) {
-                return Err(err(
-                    b,
-                    Some("inertia"),
-                    ModelRule::OutOfRange {
-                        field: "inertia entry",
-                        value: *x,
-                        max: MAX_INERTIA,
-                        unit: "kg m^2",
-                    },
-                ));
-            }
-            match b.I_Gk_K.check(tol) {
-                Ok(ws) => warnings.extend(ws.into_iter().map(|w| ModelWarning {
-                    body: b.number,
-                    warning: w,
-                })),
-                Err(e) => return Err(err(b, Some("inertia"), ModelRule::Inertia(e))),
-            }
+            warnings.extend(check_body(b, &bodies[..i], i, tol)?);
         }
-        let lower: Vec<usize> = bodies.iter().map(|b| b.lower).collect();
-        let topology = Topology::from_lower_body_array(&lower).map_err(|e| {
-            let k = match &e {
-                TopologyError::UnknownLower { body, .. }
-                | TopologyError::SelfLoop { body }
-                | TopologyError::NotLowerNumbered { body, .. } => Some(*body),
-                TopologyError::Cycle { cycle } => cycle.first().copied(),
-                TopologyError::FirstNotRoot { .. } => Some(1),
-                TopologyError::Empty => None,
-            };
-            BuildError {
-                body: k,
-                name: k.and_then(|k| bodies.get(k - 1)).map(|b| b.name.clone()),
-                field: Some("lower_body"),
-                rule: ModelRule::Topology(e),
-            }
-        })?;
-        for i in 0..bodies.len() {
-            if bodies[i].joint.trim().is_empty() {
-                let mut name = joint_name_from(&bodies[i].name);
-                if name.is_empty()
-                    || name_problem(&name, NameKind::Joint).is_some()
-                    || bodies.iter().any(|o| o.joint.eq_ignore_ascii_case(&name))
-                {
-                    name = format!("joint{}", bodies[i].number);
-                }
-                bodies[i].joint = name;
-            }
-            bodies[i].I_Gk_K = bodies[i].I_Gk_K.symmetrized();
-        }
-        for (i, l) in info.landmarks.iter().enumerate() {
-            let problem = if l.body == 0 || l.body > bodies.len() {
-                Some(format!("body {} does not exist", l.body))
-            } else if l.p_OkP_K.iter().any(|x| !x.is_finite()) {
-                Some("position is not finite".to_string())
-            } else if let Some(r) = length_out_of_range("position", &l.p_OkP_K) {
-                Some(r.to_string())
-            } else if let Some(problem) = name_problem(&l.name, NameKind::Other) {
-                Some(format!("the name {problem}"))
-            } else if info.landmarks[..i].iter().any(|o| o.name == l.name) {
-                Some("the name is used twice".to_string())
-            } else {
-                None
-            };
-            if let Some(problem) = problem {
-                return Err(BuildError {
-                    body: None,
-                    name: None,
-                    field: Some("landmark"),
-                    rule: ModelRule::Landmark {
-                        name: l.name.clone(),
-                        problem,
-                    },
-                });
-            }
-        }
+        let topology = topology_of(&bodies)?;
+        derive_joint_names(&mut bodies);
+        check_landmarks(&info.landmarks, bodies.len())?;
         Ok(Model {
             name: info.name,
             description: info.description,
@@ -645,68 +683,4 @@ impl Model {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    pub(crate) fn body(k: usize, lower: usize, mass: f64) -> Body {
-        Body {
-            number: k,
-            name: format!("b{k}"),
-            lower,
-            p_OjOk_J: Vector3::new(0.0, 0.0, -1.0),
-            mass,
-            p_OkGk_K: Vector3::new(0.0, 0.0, -0.5),
-            I_Gk_K: Inertia::from_diagonal(1.0, 1.0, 0.1),
-            source: None,
-            printed: vec![],
-            joint: String::new(),
-        }
-    }
-
-    #[test]
-    fn builds_and_finds() {
-        let m = Model::new(ModelInfo::default(), vec![body(1, 0, 1.0), body(2, 1, 2.0)]).unwrap();
-        assert_eq!(m.total_mass(), 3.0);
-        assert_eq!(m.find_body("2").unwrap().name, "b2");
-        assert_eq!(m.find_body("B1").unwrap().number, 1);
-        assert_eq!(m.reference_origins()[1], Vector3::new(0.0, 0.0, -2.0));
-    }
-
-    #[test]
-    fn rejects_bad_bodies_naming_them() {
-        let bad = |bodies: Vec<Body>| Model::new(ModelInfo::default(), bodies).unwrap_err();
-        let e = bad(vec![body(1, 0, 1.0), body(2, 1, -1.0)]);
-        assert_eq!(e.body, Some(2));
-        assert!(matches!(e.rule, ModelRule::Mass(_)));
-        assert!(e.to_string().starts_with("body 2 (b2): mass -1"), "{e}");
-        let e = bad(vec![body(1, 0, 1.0), body(2, 1, f64::NAN)]);
-        assert!(matches!(e.rule, ModelRule::Mass(_)));
-        let mut b = body(2, 1, 1.0);
-        b.p_OjOk_J.x = f64::INFINITY;
-        let e = bad(vec![body(1, 0, 1.0), b]);
-        assert!(matches!(e.rule, ModelRule::NotFinite { .. }));
-        let mut b = body(2, 1, 1.0);
-        b.name = "B1".into();
-        let e = bad(vec![body(1, 0, 1.0), b]);
-        assert!(matches!(e.rule, ModelRule::DuplicateName { first: 1, .. }));
-        let e = bad(vec![body(1, 0, 1.0), body(2, 3, 1.0), body(3, 2, 1.0)]);
-        assert!(matches!(
-            e.rule,
-            ModelRule::Topology(TopologyError::Cycle { .. })
-        ));
-        let e = bad(vec![body(1, 0, 1.0), body(2, 5, 1.0)]);
-        assert!(matches!(
-            e.rule,
-            ModelRule::Topology(TopologyError::UnknownLower { .. })
-        ));
-        let mut b = body(2, 1, 1.0);
-        b.I_Gk_K = Inertia::from_diagonal(0.1, 0.1, 1.0);
-        let e = bad(vec![body(1, 0, 1.0), b]);
-        assert!(matches!(
-            e.rule,
-            ModelRule::Inertia(InertiaError::Triangle { .. })
-        ));
-        let e = bad(vec![body(1, 0, 1.0), body(3, 1, 1.0)]);
-        assert!(matches!(e.rule, ModelRule::Numbering { .. }));
-    }
-}
+mod tests;
