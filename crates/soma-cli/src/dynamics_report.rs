@@ -103,8 +103,7 @@ pub fn dynamics(
     file: &str,
     format: Format,
 ) -> Result<String, CliError> {
-    let n = model.len();
-    let dof = 3 * n + 3;
+    let dof = model.layout().dof();
     let zeros = vec![0.0; dof];
     let y = pose.speeds.as_deref().unwrap_or(&zeros);
     let tau = pose.tau.as_deref().unwrap_or(&[]);
@@ -246,8 +245,7 @@ pub fn dynamics(
 /// `soma inverse`: the joint moments (and the root's residual force and moment) that produce the
 /// state's speed rates.
 pub fn inverse(model: &Model, pose: &Pose, file: &str, format: Format) -> Result<String, CliError> {
-    let n = model.len();
-    let dof = 3 * n + 3;
+    let dof = model.layout().dof();
     let zeros = vec![0.0; dof];
     let y = pose.speeds.as_deref().unwrap_or(&zeros);
     let ydot = pose.speed_rates.as_deref().unwrap_or(&zeros);
@@ -259,7 +257,7 @@ pub fn inverse(model: &Model, pose: &Pose, file: &str, format: Format) -> Result
     let mut ws = Workspace::new(model);
     let tau = inverse_dynamics(model, &pose.configuration, y, ydot, &forces, &mut ws)?.to_vec();
     ensure_finite(model, pose, "joint moments", &tau)?;
-    let t3 = |k: usize| nalgebra::Vector3::new(tau[3 * k], tau[3 * k + 1], tau[3 * k + 2]);
+    let t3 = |k: usize| nalgebra::Vector3::from_column_slice(&tau[model.layout().joint(k)]);
     if format == Format::Json {
         let joints: Vec<Value> = model
             .bodies()

@@ -10,7 +10,7 @@ use soma::io::import::bvh::BvhAxes;
 use soma::io::import::c3d::load_c3d;
 use soma::io::import::trc::load_trc;
 use soma::io::import::{load_motion, ImportOptions, MotionFormat};
-use soma::model::Model;
+use soma::model::{coordinate_names, mot_names, to_opensim, Model};
 use soma::motion::Motion;
 use soma::simulate::load_scenario;
 use std::fmt::Write as _;
@@ -213,23 +213,22 @@ pub fn inverse_motion(
 /// axes, m; `<joint>_alpha/_beta/_gamma`, deg), readable by `soma import` and OpenSim.
 fn soma_mot(model: &Model, m: &Motion) -> Result<String, CliError> {
     let mut s = format!(
-        "{}\nversion=1\nnRows={}\nnColumns={}\ninDegrees=yes\nConverted by soma import from {}; columns as soma simulate's trajectory.mot (docs/motion-import.md).\nendheader\ntime\troot_tx\troot_ty\troot_tz",
+        "{}\nversion=1\nnRows={}\nnColumns={}\ninDegrees=yes\nConverted by soma import from {}; columns as soma simulate's trajectory.mot (docs/motion-import.md).\nendheader\ntime",
         m.source.split_whitespace().next().unwrap_or("motion"),
         m.time_s.len(),
         3 * model.len() + 4,
         m.source
     );
-    for b in model.bodies() {
-        for a in ["alpha", "beta", "gamma"] {
-            let _ = write!(s, "\t{}_{a}", b.joint);
-        }
+    for c in mot_names(&coordinate_names(model)) {
+        let _ = write!(s, "\t{c}");
     }
     s.push('\n');
     for (t, c) in m.time_s.iter().zip(&m.frames) {
         let q = c
             .coordinates()
             .map_err(|e| CliError(format!("{}: at t = {t} s: {e}", m.source)))?;
-        let _ = write!(s, "{t:.9}\t{:.9e}\t{:.9e}\t{:.9e}", q[0], q[2], -q[1]);
+        let r = to_opensim(nalgebra::Vector3::new(q[0], q[1], q[2]));
+        let _ = write!(s, "{t:.9}\t{:.9e}\t{:.9e}\t{:.9e}", r.x, r.y, r.z);
         for v in &q[3..] {
             let _ = write!(s, "\t{:.9e}", v.to_degrees());
         }

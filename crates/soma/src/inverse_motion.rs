@@ -208,8 +208,9 @@ pub fn inverse_dynamics_of_motion(
             cfg.S_JK[k] = s_jk;
             let w = (qd * q.conjugate()).vector() * 2.0;
             let wd = (qdd * q.conjugate()).vector() * 2.0;
-            y[3 * k + 3..3 * k + 6].copy_from_slice(w.as_slice());
-            ydot[3 * k + 3..3 * k + 6].copy_from_slice(wd.as_slice());
+            let joint = model.layout().joint(k + 1);
+            y[joint.clone()].copy_from_slice(w.as_slice());
+            ydot[joint.clone()].copy_from_slice(wd.as_slice());
             let (a, _) = angles_from_matrix_lenient(Sequence::XYZ, Convention::BodyFixed, &s_jk)
                 .map_err(|e| InverseMotionError::Dynamics {
                     time: t[i],
@@ -218,8 +219,8 @@ pub fn inverse_dynamics_of_motion(
                         source: e,
                     }),
                 })?;
-            for c in 0..3 {
-                angle_cols[3 * k + 3 + c][i] = a[c];
+            for (col, ac) in angle_cols[joint].iter_mut().zip(a) {
+                col[i] = ac;
             }
         }
         postures.push(cfg);

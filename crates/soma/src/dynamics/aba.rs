@@ -22,26 +22,27 @@ pub fn forward_dynamics_aba<'w>(
 ) -> Result<&'w [f64], DynamicsError> {
     validate(model, cfg, y, forces, ws)?;
     prepare(model, cfg, y, forces.external, ws);
-    let n = model.len();
+    let (n, l) = (model.len(), model.layout());
     init_articulated(ws, &[], 0.0, &Vector6::zeros());
     // Inward: articulated inertias and bias forces.
     for i in (1..n).rev() {
         let b = &model.bodies()[i];
-        if b.lower == 0 {
+        let Some(j) = b.parent_index() else {
             continue;
-        }
+        };
+        let t = l.joint(b.number).start;
         let tau = Vector3::new(
-            tau_at(forces.tau, 3 * i + 3),
-            tau_at(forces.tau, 3 * i + 4),
-            tau_at(forces.tau, 3 * i + 5),
+            tau_at(forces.tau, t),
+            tau_at(forces.tau, t + 1),
+            tau_at(forces.tau, t + 2),
         );
-        articulate_joint(ws, i, b.lower - 1, tau, None)?;
+        articulate_joint(ws, i, j, tau, None)?;
     }
     // The root: a 6-degree-of-freedom joint with R, or (pinned) a spherical joint at O1.
     let a_in = gravity_acceleration(&forces.gravity) + ws.c[0];
     let (d, mut rhs) = root_system(ws, &a_in);
-    for l in 0..6 {
-        rhs[l] += tau_at(forces.tau, l);
+    for c in 0..6 {
+        rhs[c] += tau_at(forces.tau, c);
     }
     let singular = || DynamicsError::Singular { body: 1 };
     let yd_root = if model.root() == RootJoint::Pinned {
@@ -58,9 +59,12 @@ pub fn forward_dynamics_aba<'w>(
     ws.a[0] = a_in + root_motion(&yd_root);
     ws.ydot.rows_mut(0, 6).copy_from(&yd_root);
     // Outward: accelerations.
-    for i in 1..n {
-        let yd = joint_acceleration(ws, i, model.bodies()[i].lower - 1);
-        ws.ydot.rows_mut(3 * i + 3, 3).copy_from(&yd);
+    for (i, b) in model.bodies().iter().enumerate().skip(1) {
+        let Some(j) = b.parent_index() else {
+            continue;
+        };
+        let yd = joint_acceleration(ws, i, j);
+        ws.ydot.rows_range_mut(l.joint(b.number)).copy_from(&yd);
     }
     crate::kinematics::update_velocities_unchecked(model, y, &mut ws.kin);
     crate::kinematics::update_accelerations_unchecked(model, y, ws.ydot.as_slice(), &mut ws.kin);

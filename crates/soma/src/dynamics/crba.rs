@@ -42,6 +42,7 @@ pub fn mass_matrix_crba<'w>(
         ..
     } = ws;
     let bodies = model.bodies();
+    let layout = model.layout();
     let p1 = cfg.p_OO1_0;
     // Each body alone: mass, first moment about O1 and, Huston (10.52) in R, the inertia
     // about O1: I = S_0K I_G Sᵀ_0K - m [c×]², c = G - O1.
@@ -66,15 +67,15 @@ pub fn mass_matrix_crba<'w>(
     for i in (0..bodies.len()).rev() {
         // Ic_*[i] now holds the composite body Ci (all of its outboard bodies were added).
         let (mass, h, I) = (Ic_m[i], Ic_h[i], Ic_I[i]);
-        let l = bodies[i].lower;
-        if l == 0 {
-            total += mass;
+        let parent = bodies[i].parent_index();
+        if let Some(pj) = parent {
+            Ic_m[pj] += mass;
+            Ic_h[pj] += h;
+            Ic_I[pj] += I;
         } else {
-            Ic_m[l - 1] += mass;
-            Ic_h[l - 1] += h;
-            Ic_I[l - 1] += I;
+            total += mass;
         }
-        let a = if l == 0 { &ident } else { &kin.S_0K[l - 1] };
+        let a = parent.map_or(&ident, |pj| &kin.S_0K[pj]);
         let p = kin.p_OOk_0[i] - p1;
         // About Oi: I_p = I - 2 (g·p) U + g pᵀ + p gᵀ with g = h - m p / 2.
         let g = h - p * (0.5 * mass);
@@ -88,7 +89,7 @@ pub fn mass_matrix_crba<'w>(
             a.column(1).cross(&h_p),
             a.column(2).cross(&h_p),
         ]);
-        let col = 3 * i + 3;
+        let col = layout.joint(bodies[i].number).start;
         // The diagonal block, exactly symmetric: the upper triangle, mirrored.
         let D = |r: usize, c: usize| a.column(r).dot(&N.column(c));
         let (xy, xz, yz) = (D(0, 1), D(0, 2), D(1, 2));
@@ -96,23 +97,22 @@ pub fn mass_matrix_crba<'w>(
         put_column(m, dof, col, col + 1, [xy, D(1, 1), yz]);
         put_column(m, dof, col, col + 2, [xz, yz, D(2, 2)]);
         put_pair(m, dof, 0, col, &F);
-        let mut j = l;
-        while j != 0 {
-            let jj = j - 1;
-            let lj = bodies[jj].lower;
+        // Up the chain: each ancestor jj of body i.
+        let mut ancestor = parent;
+        while let Some(jj) = ancestor {
+            let up = bodies[jj].parent_index();
             let d = kin.p_OOk_0[i] - kin.p_OOk_0[jj];
             let X = N + Matrix3::from_columns(&[
                 d.cross(&F.column(0)),
                 d.cross(&F.column(1)),
                 d.cross(&F.column(2)),
             ]);
-            let B = if lj == 0 {
-                X
-            } else {
-                kin.S_0K[lj - 1].tr_mul(&X)
+            let B = match up {
+                None => X,
+                Some(u) => kin.S_0K[u].tr_mul(&X),
             };
-            put_pair(m, dof, 3 * jj + 3, col, &B);
-            j = lj;
+            put_pair(m, dof, layout.joint(bodies[jj].number).start, col, &B);
+            ancestor = up;
         }
     }
     put_column(m, dof, 0, 0, [total, 0.0, 0.0]);

@@ -144,23 +144,17 @@ fn hybrid_core(
     bb: &[Matrix6<f64>],
     ws: &mut Workspace,
 ) -> Result<(), DynamicsError> {
-    let n = model.len();
+    let (n, l) = (model.len(), model.layout());
     let a_in = gravity_acceleration(&forces.gravity);
     init_articulated(ws, bb, h, &(-a_in));
-    let yd_p = |i: usize| {
-        Vector3::new(
-            ydot_prescribed[3 * i + 3],
-            ydot_prescribed[3 * i + 4],
-            ydot_prescribed[3 * i + 5],
-        )
-    };
+    // The prescribed speed rates of body i + 1's joint.
+    let yd_p = |i: usize| Vector3::from_column_slice(&ydot_prescribed[l.joint(i + 1)]);
     // Inward: articulated inertias and bias forces.
     for i in (1..n).rev() {
         let b = &model.bodies()[i];
-        if b.lower == 0 {
+        let Some(j) = b.parent_index() else {
             continue;
-        }
-        let j = b.lower - 1;
+        };
         if prescribed[i + 1] {
             let ia = ws.IA[i];
             let s_yd = rotation_about(&ws.p_O1Ok_0[i], &(ws.kin.S_0K[j] * yd_p(i)));
@@ -169,10 +163,11 @@ fn hybrid_core(
             ws.pA[j] += pa;
             continue;
         }
+        let t = l.joint(b.number).start;
         let tau = Vector3::new(
-            tau_at(forces.tau, 3 * i + 3),
-            tau_at(forces.tau, 3 * i + 4),
-            tau_at(forces.tau, 3 * i + 5),
+            tau_at(forces.tau, t),
+            tau_at(forces.tau, t + 1),
+            tau_at(forces.tau, t + 2),
         );
         articulate_joint(ws, i, j, tau, cj.get(i).map(|c| c * h))?;
     }
@@ -189,17 +184,14 @@ fn hybrid_core(
         }
     }
     let mut tau_root = Vector6::zeros();
-    for l in 0..6 {
-        tau_root[l] = tau_at(forces.tau, l);
+    for c in 0..6 {
+        tau_root[c] = tau_at(forces.tau, c);
     }
     rhs += tau_root;
     let mut yd = Vector6::zeros();
     if t_fixed && model.root() != RootJoint::Pinned {
-        yd.fixed_rows_mut::<3>(0).copy_from(&Vector3::new(
-            ydot_prescribed[0],
-            ydot_prescribed[1],
-            ydot_prescribed[2],
-        ));
+        yd.fixed_rows_mut::<3>(0)
+            .copy_from(&Vector3::from_column_slice(&ydot_prescribed[l.root()]));
     }
     if r_fixed {
         yd.fixed_rows_mut::<3>(3).copy_from(&yd_p(0));
@@ -230,16 +222,18 @@ fn hybrid_core(
     }
     // The generalized forces of the prescribed root blocks: τ = D ẏ - rhs + τ_applied.
     let total = d * yd - rhs + tau_root;
-    for l in 0..6 {
-        let fixed = if l < 3 { t_fixed } else { r_fixed };
-        ws.tau[l] = if fixed { total[l] } else { tau_root[l] };
-        ws.ydot[l] = yd[l];
+    for c in 0..6 {
+        let fixed = if c < 3 { t_fixed } else { r_fixed };
+        ws.tau[c] = if fixed { total[c] } else { tau_root[c] };
+        ws.ydot[c] = yd[c];
     }
     ws.a[0] = a0 + root_motion(&yd);
     // Outward: accelerations, and the forces of the prescribed joints.
-    for i in 1..n {
-        let j = model.bodies()[i].lower - 1;
-        let o = 3 * i + 3;
+    for (i, b) in model.bodies().iter().enumerate().skip(1) {
+        let Some(j) = b.parent_index() else {
+            continue;
+        };
+        let o = l.joint(b.number).start;
         if prescribed[i + 1] {
             let ydd = yd_p(i);
             let p = ws.p_O1Ok_0[i];

@@ -419,7 +419,8 @@ pub(crate) fn passive(
     for (i, p) in props.iter().enumerate().take(model.len()) {
         let Some(p) = p else { continue };
         let s_jk = cfg.S_JK[i];
-        let w = Vector3::new(y[3 * i + 3], y[3 * i + 4], y[3 * i + 5]);
+        let joint = model.layout().joint(i + 1);
+        let w = Vector3::from_column_slice(&y[joint.clone()]);
         let mut m = Vector3::zeros();
         let mut kmat = Matrix3::zeros();
         if p.stiffness != 0.0 || p.stiffness_cubic != 0.0 {
@@ -507,8 +508,8 @@ pub(crate) fn passive(
                 }
             }
         }
-        for k in 0..3 {
-            tau[3 * i + 3 + k] += m[k];
+        for (t, mk) in tau[joint].iter_mut().zip(m.iter()) {
+            *t += mk;
         }
         if let Some(d) = damping.as_deref_mut() {
             d[i] = c;

@@ -33,17 +33,16 @@ pub fn inverse_dynamics<'w>(
     })?;
     prepare(model, cfg, y, forces.external, ws);
     let a0 = gravity_acceleration(&forces.gravity);
-    let n = model.len();
+    let (n, l) = (model.len(), model.layout());
     // Outward: accelerations and the net forces each body needs.
     for (i, b) in model.bodies().iter().enumerate() {
-        if b.lower == 0 {
-            let yd = nalgebra::Vector6::from_column_slice(&ydot[0..6]);
-            ws.a[i] = a0 + root_motion(&yd) + ws.c[i];
-        } else {
-            let j = b.lower - 1;
-            let yd = Vector3::new(ydot[3 * i + 3], ydot[3 * i + 4], ydot[3 * i + 5]);
+        if let Some(j) = b.parent_index() {
+            let yd = Vector3::from_column_slice(&ydot[l.joint(b.number)]);
             let s_yd = rotation_about(&ws.p_O1Ok_0[i], &(ws.kin.S_0K[j] * yd));
             ws.a[i] = ws.a[j] + s_yd + ws.c[i];
+        } else {
+            let yd = nalgebra::Vector6::from_column_slice(&ydot[0..6]);
+            ws.a[i] = a0 + root_motion(&yd) + ws.c[i];
         }
         let h = ws.I[i] * ws.v[i];
         ws.f[i] = ws.I[i] * ws.a[i] + cross_force(&ws.v[i], &h) - ws.f_ext[i];
@@ -51,15 +50,15 @@ pub fn inverse_dynamics<'w>(
     // Inward: each joint carries its subtree.
     for i in (0..n).rev() {
         let b = &model.bodies()[i];
-        if b.lower == 0 {
+        if let Some(j) = b.parent_index() {
+            let s_0j = ws.kin.S_0K[j];
+            let t = s_0j.transpose() * moment_about(&ws.p_O1Ok_0[i], &ws.f[i]);
+            ws.tau.rows_range_mut(l.joint(b.number)).copy_from(&t);
+            let fi = ws.f[i];
+            ws.f[j] += fi;
+        } else {
             let t = root_force(&ws.f[i]);
             ws.tau.rows_mut(0, 6).copy_from(&t);
-        } else {
-            let s_0j = ws.kin.S_0K[b.lower - 1];
-            let t = s_0j.transpose() * moment_about(&ws.p_O1Ok_0[i], &ws.f[i]);
-            ws.tau.rows_mut(3 * i + 3, 3).copy_from(&t);
-            let fi = ws.f[i];
-            ws.f[b.lower - 1] += fi;
         }
     }
     // Kinematics of the motion for reports.

@@ -196,25 +196,25 @@ pub(crate) fn prepare_spatial(
 ) {
     let kin = &ws.kin;
     let p_oo1 = kin.p_OOk_0[0];
+    let layout = model.layout();
     for (i, b) in model.bodies().iter().enumerate() {
         let i_g = rotate_symmetric(&kin.S_0K[i], &b.I_Gk_K.matrix);
         ws.p_O1Ok_0[i] = kin.p_OOk_0[i] - p_oo1;
         ws.I[i] = RigidInertia::new(b.mass, &(kin.p_OGk_0[i] - p_oo1), &i_g);
         ws.f_ext[i] = Vector6::zeros();
-        let w_hat = Vector3::new(y[3 * i + 3], y[3 * i + 4], y[3 * i + 5]);
+        let w_hat = Vector3::from_column_slice(&y[layout.joint(b.number)]);
         let p = ws.p_O1Ok_0[i];
-        if b.lower == 0 {
-            // About O1 itself: [ω1; v_O1], and Ṡ_root y = [0; v_O1 × ω1] (the reference
-            // point is fixed in R, O1 moves from it).
-            let v_o1 = Vector3::new(y[0], y[1], y[2]);
-            ws.v[i] = join(&w_hat, &v_o1);
-            ws.c[i] = join(&Vector3::zeros(), &v_o1.cross(&w_hat));
-        } else {
-            let j = b.lower - 1;
+        if let Some(j) = b.parent_index() {
             let vj = rotation_about(&p, &(kin.S_0K[j] * w_hat));
             // The axes and Ok are fixed in Bj: Ṡ ŷ = v_j ×m (S ŷ).
             ws.c[i] = spatial::cross_motion(&ws.v[j], &vj);
             ws.v[i] = ws.v[j] + vj;
+        } else {
+            // About O1 itself: [ω1; v_O1], and Ṡ_root y = [0; v_O1 × ω1] (the reference
+            // point is fixed in R, O1 moves from it).
+            let v_o1 = Vector3::from_column_slice(&y[layout.root()]);
+            ws.v[i] = join(&w_hat, &v_o1);
+            ws.c[i] = join(&Vector3::zeros(), &v_o1.cross(&w_hat));
         }
     }
     for l in external {

@@ -34,20 +34,20 @@ pub(crate) fn update_accelerations_unchecked(
     ydot: &[f64],
     data: &mut Data,
 ) {
+    let l = model.layout();
     for (i, b) in model.bodies().iter().enumerate() {
-        let w_hat = Vector3::new(y[3 * i + 3], y[3 * i + 4], y[3 * i + 5]);
-        let w_hat_dot = Vector3::new(ydot[3 * i + 3], ydot[3 * i + 4], ydot[3 * i + 5]);
-        if b.lower == 0 {
-            data.alpha_0K_0[i] = w_hat_dot;
-            data.a_OOk_0[i] = Vector3::new(ydot[0], ydot[1], ydot[2]);
-        } else {
-            let j = b.lower - 1;
+        let w_hat = Vector3::from_column_slice(&y[l.joint(b.number)]);
+        let w_hat_dot = Vector3::from_column_slice(&ydot[l.joint(b.number)]);
+        if let Some(j) = b.parent_index() {
             let S = data.S_0K[j];
             let wj = data.w_0K_0[j];
             data.alpha_0K_0[i] = data.alpha_0K_0[j] + S * w_hat_dot + wj.cross(&(S * w_hat));
             let xi = data.p_OOk_0[i] - data.p_OOk_0[j];
             data.a_OOk_0[i] =
                 data.a_OOk_0[j] + data.alpha_0K_0[j].cross(&xi) + wj.cross(&wj.cross(&xi));
+        } else {
+            data.alpha_0K_0[i] = w_hat_dot;
+            data.a_OOk_0[i] = Vector3::from_column_slice(&ydot[l.root()]);
         }
         let r = data.p_OGk_0[i] - data.p_OOk_0[i];
         let w = data.w_0K_0[i];

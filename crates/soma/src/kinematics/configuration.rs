@@ -27,10 +27,16 @@ impl Configuration {
     pub fn from_coordinates(model: &Model, q: &[f64]) -> Result<Configuration, KinematicsError> {
         let names = coordinate_names(model);
         check_vector("q", q, model.len(), |i| names[i].clone())?;
+        let l = model.layout();
         Ok(Configuration {
             p_OO1_0: Vector3::new(q[0], q[1], q[2]),
-            S_JK: (0..model.len())
-                .map(|i| bryant_matrix(q[3 * i + 3], q[3 * i + 4], q[3 * i + 5]))
+            S_JK: model
+                .bodies()
+                .iter()
+                .map(|b| {
+                    let j = l.joint(b.number).start;
+                    bryant_matrix(q[j], q[j + 1], q[j + 2])
+                })
                 .collect(),
         })
     }

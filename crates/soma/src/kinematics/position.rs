@@ -24,15 +24,14 @@ pub fn update_positions(
 pub(crate) fn update_positions_unchecked(model: &Model, cfg: &Configuration, data: &mut Data) {
     for (i, b) in model.bodies().iter().enumerate() {
         let S_JK = cfg.S_JK[i];
-        if b.lower == 0 {
-            data.S_0K[i] = S_JK;
-            data.p_OOk_0[i] = cfg.p_OO1_0;
-        } else {
-            let j = b.lower - 1;
+        if let Some(j) = b.parent_index() {
             // Huston (11.36): S_0K = S_0J S_JK.
             data.S_0K[i] = data.S_0K[j] * S_JK;
             // Huston (10.88): Ok = Oj + ξk, ξk fixed in Bj.
             data.p_OOk_0[i] = data.p_OOk_0[j] + data.S_0K[j] * b.p_OjOk_J;
+        } else {
+            data.S_0K[i] = S_JK;
+            data.p_OOk_0[i] = cfg.p_OO1_0;
         }
         // rk fixed in Bk.
         data.p_OGk_0[i] = data.p_OOk_0[i] + data.S_0K[i] * b.p_OkGk_K;

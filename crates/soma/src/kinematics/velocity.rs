@@ -18,17 +18,17 @@ pub fn update_velocities(model: &Model, y: &[f64], data: &mut Data) -> Result<()
 
 /// [`update_velocities`] for a `data` and speeds known to fit the model.
 pub(crate) fn update_velocities_unchecked(model: &Model, y: &[f64], data: &mut Data) {
+    let l = model.layout();
     for (i, b) in model.bodies().iter().enumerate() {
-        let w_hat = Vector3::new(y[3 * i + 3], y[3 * i + 4], y[3 * i + 5]);
-        if b.lower == 0 {
-            data.w_0K_0[i] = w_hat;
-            data.v_OOk_0[i] = Vector3::new(y[0], y[1], y[2]);
-        } else {
-            let j = b.lower - 1;
+        let w_hat = Vector3::from_column_slice(&y[l.joint(b.number)]);
+        if let Some(j) = b.parent_index() {
             // Huston (11.49): ω̂k in R components is S_0J ω̂k; (11.9): ωk = ωj + ω̂k.
             data.w_0K_0[i] = data.w_0K_0[j] + data.S_0K[j] * w_hat;
             let xi = data.p_OOk_0[i] - data.p_OOk_0[j];
             data.v_OOk_0[i] = data.v_OOk_0[j] + data.w_0K_0[j].cross(&xi);
+        } else {
+            data.w_0K_0[i] = w_hat;
+            data.v_OOk_0[i] = Vector3::from_column_slice(&y[l.root()]);
         }
         let r = data.p_OGk_0[i] - data.p_OOk_0[i];
         data.v_OGk_0[i] = data.v_OOk_0[i] + data.w_0K_0[i].cross(&r);

@@ -209,13 +209,9 @@ fn non_rotations_are_rejected() {
 fn invalid_tolerances_are_rejected() {
     let m = Matrix3::identity();
     for tolerance in [-1e-9, f64::NAN, f64::INFINITY] {
-        let err = angles_from_matrix_with_tolerance(
-            Sequence::XYZ,
-            Convention::BodyFixed,
-            &m,
-            tolerance,
-        )
-        .unwrap_err();
+        let err =
+            angles_from_matrix_with_tolerance(Sequence::XYZ, Convention::BodyFixed, &m, tolerance)
+                .unwrap_err();
         assert!(matches!(err, RotationError::InvalidTolerance { .. }));
     }
 }
@@ -289,19 +285,14 @@ fn tolerance_band_near_singularity() {
     let back = bryant_matrix(angles[0], angles[1], angles[2]);
     assert!(max_abs_difference(&back, &m) < 1e-12);
     // Inside the band the lenient result reproduces the matrix to about the band width.
-    let (angles, record) = angles_from_matrix_lenient_with_tolerance(
-        Sequence::XYZ,
-        Convention::BodyFixed,
-        &m,
-        1e-5,
-    )
-    .unwrap();
+    let (angles, record) =
+        angles_from_matrix_lenient_with_tolerance(Sequence::XYZ, Convention::BodyFixed, &m, 1e-5)
+            .unwrap();
     assert!(record.is_some());
     let back = bryant_matrix(angles[0], angles[1], angles[2]);
     assert!(max_abs_difference(&back, &m) < 1e-5);
     // Away from the singularity the lenient result carries no record.
-    let (_, record) =
-        angles_from_matrix_lenient(Sequence::XYZ, Convention::BodyFixed, &m).unwrap();
+    let (_, record) = angles_from_matrix_lenient(Sequence::XYZ, Convention::BodyFixed, &m).unwrap();
     assert!(record.is_none());
 }
 

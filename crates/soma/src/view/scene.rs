@@ -159,8 +159,8 @@ impl Scene {
                 update_positions_unchecked(model, cfg, &mut data);
                 let mut sticks = Vec::new();
                 for (i, b) in model.bodies().iter().enumerate() {
-                    if b.lower > 0 {
-                        sticks.push([data.p_OOk_0[b.lower - 1], data.p_OOk_0[i]]);
+                    if let Some(j) = b.parent_index() {
+                        sticks.push([data.p_OOk_0[j], data.p_OOk_0[i]]);
                     }
                     if !has_upper[i] {
                         let o = data.p_OOk_0[i];

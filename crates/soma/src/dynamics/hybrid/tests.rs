@@ -188,8 +188,7 @@ fn pinned_root_prescribes_zero_translation() {
         "/../../examples/models/double-pendulum.toml"
     ))
     .unwrap();
-    let m =
-        crate::model::file::parse_model(&text, crate::model::file::Syntax::Toml, None).unwrap();
+    let m = crate::model::file::parse_model(&text, crate::model::file::Syntax::Toml, None).unwrap();
     let mut r = Lcg(5);
     let mut ws = Workspace::new(&m);
     let dof = 3 * m.len() + 3;
@@ -291,8 +290,8 @@ fn implicit_fixed_point(seed: u64, unsymmetric: bool) {
         for k in [13, 16, 5] {
             let p = ws.kin.p_OOk_0[k] - ws.kin.p_OOk_0[0]
                 + Vector3::new(r.next(), r.next(), r.next()) * 0.1;
-            let c = Matrix3::from_diagonal(&Vector3::new(3000.0, 3000.0, 500.0))
-                + skew(&mut r, 400.0);
+            let c =
+                Matrix3::from_diagonal(&Vector3::new(3000.0, 3000.0, 500.0)) + skew(&mut r, 400.0);
             body[k] = point_damping(&p, &c);
         }
         let imp = ImplicitDamping {
@@ -365,9 +364,7 @@ fn bad_input_is_an_error() {
     let y = vec![0.0; 54];
     let f = Forces::default();
     assert!(hybrid_dynamics_aba(&m, &cfg, &y, &f, &[false; 17], &y, None, &mut ws).is_err());
-    assert!(
-        hybrid_dynamics_aba(&m, &cfg, &y, &f, &[false; 18], &y[..50], None, &mut ws).is_err()
-    );
+    assert!(hybrid_dynamics_aba(&m, &cfg, &y, &f, &[false; 18], &y[..50], None, &mut ws).is_err());
     let mut nan = y.clone();
     nan[7] = f64::NAN;
     assert!(hybrid_dynamics_aba(&m, &cfg, &y, &f, &[true; 18], &nan, None, &mut ws).is_err());
@@ -376,16 +373,12 @@ fn bad_input_is_an_error() {
         joint: &[],
         body: &[],
     };
-    assert!(
-        hybrid_dynamics_aba(&m, &cfg, &y, &f, &[false; 18], &y, Some(&bad), &mut ws).is_err()
-    );
+    assert!(hybrid_dynamics_aba(&m, &cfg, &y, &f, &[false; 18], &y, Some(&bad), &mut ws).is_err());
     let short = [Matrix3::identity(); 3];
     let bad = ImplicitDamping {
         h: 1e-3,
         joint: &short,
         body: &[],
     };
-    assert!(
-        hybrid_dynamics_aba(&m, &cfg, &y, &f, &[false; 18], &y, Some(&bad), &mut ws).is_err()
-    );
+    assert!(hybrid_dynamics_aba(&m, &cfg, &y, &f, &[false; 18], &y, Some(&bad), &mut ws).is_err());
 }

@@ -396,8 +396,6 @@ fn rotation_vectors_are_accurate_at_every_angle() {
         }
         assert_eq!(rotation_vector(&Matrix3::identity()), Vector3::zeros());
         let half = rotation_vector(&Rotation3::new(a * PI).into_inner());
-        assert!(
-            (half.norm() - PI).abs() < 1e-12 && half.normalize().dot(&a).abs() > 1.0 - 1e-12
-        );
+        assert!((half.norm() - PI).abs() < 1e-12 && half.normalize().dot(&a).abs() > 1.0 - 1e-12);
     }
 }

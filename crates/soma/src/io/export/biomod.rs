@@ -56,8 +56,8 @@ pub(super) fn write(model: &crate::model::Model) -> String {
             p.joint_id
         );
         let _ = writeln!(s, "segment {}", p.body_id);
-        if p.lower != 0 {
-            let _ = writeln!(s, "    parent {}", parts[p.lower - 1].body_id);
+        if let Some(j) = p.parent {
+            let _ = writeln!(s, "    parent {}", parts[j].body_id);
         }
         let xi = if p.lower == 0 && !pinned {
             Vector3::zeros()

@@ -77,10 +77,16 @@ impl Format {
     /// The rotation `C` from soma's axes (X forward, Y left, Z up) to the format's axes:
     /// `v_format = C v_soma` for every vector, `I_format = C I Cᵀ` for every inertia. The
     /// identity except for OpenSim (Y up), where `C` maps (X, Y, Z) to (X, -Z, Y): X stays
-    /// forward, soma's Z (up) becomes Y, soma's Y (left) becomes -Z (OpenSim's Z points right).
+    /// forward, soma's Z (up) becomes Y, soma's Y (left) becomes -Z (OpenSim's Z points right);
+    /// its columns are [`crate::model::to_opensim`] of the unit vectors.
     pub fn axes(self) -> Matrix3<f64> {
         match self {
-            Format::Osim => Matrix3::new(1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0),
+            // `+ 0.0` makes the −0 entries of the columns +0 (the product's zeros keep their
+            // signs as before).
+            Format::Osim => Matrix3::from_columns(
+                &[Vector3::x(), Vector3::y(), Vector3::z()]
+                    .map(|e| crate::model::to_opensim(e).map(|x| x + 0.0)),
+            ),
             _ => Matrix3::identity(),
         }
     }
@@ -160,6 +166,8 @@ pub(crate) struct Part {
     pub number: usize,
     /// L(k), 0 for R.
     pub lower: usize,
+    /// The index in the parts of L(k) ([`crate::model::Body::parent_index`]), `None` for R.
+    pub parent: Option<usize>,
     /// The body's identifier in the file (sanitized, unique).
     pub body_id: String,
     /// The joint's identifier in the file (sanitized, unique).
@@ -206,6 +214,7 @@ pub(crate) fn parts(model: &Model, format: Format, sanitize: fn(&str) -> String)
         out.push(Part {
             number: b.number,
             lower: b.lower,
+            parent: b.parent_index(),
             body_id,
             joint_id,
             name: b.name.clone(),

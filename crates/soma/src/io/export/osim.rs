@@ -130,11 +130,11 @@ fn joint(s: &mut String, p: &Part, parts: &[Part], pinned: bool) {
     let free = p.lower == 0 && !pinned;
     let (kind, parent_path, parent_name) = if free {
         ("FreeJoint", "/ground".to_string(), "ground".to_string())
-    } else if p.lower == 0 {
-        ("BallJoint", "/ground".to_string(), "ground".to_string())
-    } else {
-        let b = &parts[p.lower - 1].body_id;
+    } else if let Some(parent) = p.parent {
+        let b = &parts[parent].body_id;
         ("BallJoint", format!("/bodyset/{b}"), b.clone())
+    } else {
+        ("BallJoint", "/ground".to_string(), "ground".to_string())
     };
     let parent_frame = format!("{parent_name}_offset_{j}");
     let child_frame = format!("{}_offset_{j}", p.body_id);

@@ -83,11 +83,7 @@ pub(super) fn write(model: &crate::model::Model) -> String {
         String::new()
     };
     for p in parts.iter().filter(|p| p.lower != 0 || pinned) {
-        let parent = if p.lower == 0 {
-            &world
-        } else {
-            &parts[p.lower - 1].body_id
-        };
+        let parent = p.parent.map_or(&world, |j| &parts[j].body_id);
         let j = &p.joint_id;
         let lx = fresh(format!("{j}_link_x"));
         let ly = fresh(format!("{j}_link_y"));

@@ -25,7 +25,7 @@ use super::storage::Storage;
 use super::ImportError;
 use crate::kinematics::Configuration;
 use crate::model::file::line_of;
-use crate::model::Model;
+use crate::model::{coordinate_names, from_opensim, mot_names, Model};
 use crate::motion::Motion;
 use crate::rotation::Axis;
 use nalgebra::{Matrix3, Vector3};
@@ -234,15 +234,20 @@ impl CoordinateMapping {
                 sign: 1.0,
             })
         };
+        let columns = mot_names(&coordinate_names(model));
+        let layout = model.layout();
+        // soma's axis i is OpenSim's column j with the sign that `from_opensim` gives it.
+        let root = std::array::from_fn(|i| {
+            (0..3).find_map(|j| {
+                let s = from_opensim(Vector3::ith(j, 1.0))[i];
+                (s != 0.0).then(|| (columns[j].clone(), s))
+            })
+        });
         CoordinateMapping {
             source: "default: soma's own coordinates".into(),
             description: "soma's Bryant angles per joint and the root position".into(),
             in_degrees: None,
-            root: [
-                Some(("root_tx".into(), 1.0)),
-                Some(("root_tz".into(), -1.0)),
-                Some(("root_ty".into(), 1.0)),
-            ],
+            root,
             root_line: None,
             joints: model
                 .bodies()
@@ -250,11 +255,11 @@ impl CoordinateMapping {
                 .map(|b| JointMap {
                     joint: b.joint.clone(),
                     optional: false,
-                    rotations: ["alpha", "beta", "gamma"]
+                    rotations: columns[layout.joint(b.number)]
                         .iter()
                         .zip(["x", "y", "z"])
-                        .map(|(a, x)| RotationStep {
-                            column: format!("{}_{a}", b.joint),
+                        .map(|(c, x)| RotationStep {
+                            column: c.clone(),
                             axis: ax(x),
                         })
                         .collect(),
