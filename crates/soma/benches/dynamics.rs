@@ -11,19 +11,9 @@ use soma::dynamics::{
 use soma::kinematics::{update_positions, update_velocities, Configuration};
 use std::hint::black_box;
 
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
-    fn vec(&mut self, n: usize, scale: f64) -> Vec<f64> {
-        (0..n).map(|_| scale * self.next()).collect()
-    }
-}
+#[path = "../tests/common/lcg.rs"]
+mod lcg;
+use lcg::Lcg;
 
 /// A configuration, speeds, speed rates and applied generalized forces.
 type State = (Configuration, Vec<f64>, Vec<f64>, Vec<f64>);

@@ -4,24 +4,11 @@ use super::*;
 use crate::anthropometry::load_builtin;
 use crate::kinematics::{momenta, Configuration};
 use crate::model::Model;
+use crate::test_util::Lcg;
 use nalgebra::{DMatrix, DVector, Rotation3, Vector3};
 
 fn male() -> Model {
     load_builtin("huston-male-50").unwrap().unwrap()
-}
-
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
-    fn vec(&mut self, n: usize, scale: f64) -> Vec<f64> {
-        (0..n).map(|_| scale * self.next()).collect()
-    }
 }
 
 fn random_state(m: &Model, rng: &mut Lcg) -> (Configuration, Vec<f64>) {

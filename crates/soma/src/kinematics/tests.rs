@@ -4,6 +4,7 @@ use super::*;
 use crate::anthropometry::load_builtin;
 use crate::inertia::Inertia;
 use crate::model::{Body, Model, ModelInfo};
+use crate::test_util::Lcg;
 use crate::units::FOOT;
 use nalgebra::{DVector, Matrix3, Rotation3, Vector3};
 
@@ -34,21 +35,6 @@ fn generic(lower: &[usize]) -> Model {
         })
         .collect();
     Model::new(ModelInfo::default(), bodies).unwrap()
-}
-
-/// A deterministic pseudo-random sequence (no dependency on a RNG crate in the library).
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
-    fn vec(&mut self, n: usize, scale: f64) -> Vec<f64> {
-        (0..n).map(|_| scale * self.next()).collect()
-    }
 }
 
 fn posed(model: &Model, rng: &mut Lcg) -> (Configuration, Data) {

@@ -8,7 +8,8 @@
 //! row-major). Once the first frame is drawn the page sets `document.title` to
 //! [`READY_TITLE`]; on a script error to `soma view: error: <message>`.
 
-use super::raster::ViewDirection;
+use super::scene::check_time;
+use super::style::{body_rgb, ViewDirection};
 use super::{view_scene, Scene, Style, ViewError};
 use crate::model::Model;
 use crate::motion::Motion;
@@ -41,19 +42,6 @@ impl Default for HtmlOptions {
             view: ViewDirection::Iso,
             time_s: None,
         }
-    }
-}
-
-/// The colour of a body, sRGB: the left side a little darker than the right, the trunk and
-/// head between. All are warm (red well above blue), which the tests use to find the body.
-pub fn body_rgb(name: &str) -> [u8; 3] {
-    let n = name.to_ascii_lowercase();
-    if n.contains("left") {
-        [196, 128, 100]
-    } else if n.contains("right") {
-        [228, 172, 132]
-    } else {
-        [214, 152, 116]
     }
 }
 
@@ -99,7 +87,7 @@ fn r5(x: f64) -> f64 {
 pub fn scene_html(scene: &Scene, options: &HtmlOptions) -> Result<String, ViewError> {
     let start_frame = match options.time_s {
         None => 0,
-        Some(t) => super::raster::check_time(scene, t)?,
+        Some(t) => check_time(scene, t)?,
     };
     let (lo, hi) = scene.bounds();
     let data = PageData {

@@ -10,11 +10,13 @@ pub mod plot;
 pub mod raster;
 pub mod results;
 pub mod scene;
+pub mod style;
 
 pub use html::{view_html, HtmlOptions};
-pub use raster::{view_png, PngOptions, ViewDirection};
+pub use raster::{view_png, PngOptions};
 pub use results::{read_results, read_table, ResultsFolder, Table};
 pub use scene::{equal_inertia_ellipsoid, Ellipsoid, Frame, Scene, SceneBody};
+pub use style::ViewDirection;
 
 use crate::model::Model;
 use crate::motion::Motion;

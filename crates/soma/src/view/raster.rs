@@ -6,44 +6,12 @@
 //! of small spheres. The image is rendered at twice the size and averaged 2 x 2 (anti-aliasing),
 //! then encoded with the `png` crate.
 
-use super::html::body_rgb;
+use super::scene::check_time;
+use super::style::{body_rgb, ViewDirection};
 use super::{view_scene, Scene, Style, ViewError};
 use crate::model::Model;
 use crate::motion::Motion;
 use nalgebra::{Matrix3, Vector3};
-
-/// Where the camera looks from. Azimuth is about Z from +X (forward), elevation above the
-/// ground, deg.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum ViewDirection {
-    /// From in front of the body (on +X), looking back: its left on the image's right.
-    #[default]
-    Front,
-    /// From the body's right (on -Y): forward is to the image's right.
-    Side,
-    /// From the front right and above.
-    Iso,
-}
-
-impl ViewDirection {
-    /// (azimuth, elevation), deg.
-    pub fn angles_deg(self) -> (f64, f64) {
-        match self {
-            ViewDirection::Front => (0.0, 5.0),
-            ViewDirection::Side => (-90.0, 5.0),
-            ViewDirection::Iso => (-40.0, 22.0),
-        }
-    }
-
-    /// The name: `front`, `side` or `iso`.
-    pub fn name(self) -> &'static str {
-        match self {
-            ViewDirection::Front => "front",
-            ViewDirection::Side => "side",
-            ViewDirection::Iso => "iso",
-        }
-    }
-}
 
 /// Options of a snapshot.
 #[derive(Debug, Clone, PartialEq)]
@@ -80,22 +48,6 @@ pub const BACKGROUND: [u8; 3] = [238, 241, 245];
 const GROUND: [f64; 3] = [224.0, 228.0, 234.0];
 const GRID: [f64; 3] = [196.0, 201.0, 208.0];
 const STICK_GREY: [u8; 3] = [70, 70, 80];
-
-/// The frame shown at time `t` (s): the last sample at or before it. `t` must be finite and
-/// within the motion's time span.
-pub fn check_time(scene: &Scene, t: f64) -> Result<usize, ViewError> {
-    let start = scene.frames.first().map_or(0.0, |f| f.time_s);
-    let end = scene.frames.last().map_or(0.0, |f| f.time_s);
-    let tol = 1e-9 * (1.0 + end.abs());
-    if !t.is_finite() || t < start - tol || t > end + tol {
-        return Err(ViewError::TimeOutOfRange {
-            time: t,
-            start,
-            end,
-        });
-    }
-    Ok(scene.frame_at(t))
-}
 
 /// One solid to draw: an ellipsoid c + A u with A = R diag(a), and its colour.
 struct Solid {

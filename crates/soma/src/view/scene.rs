@@ -15,6 +15,7 @@
 
 #![allow(non_snake_case)]
 
+use super::ViewError;
 use crate::kinematics::{update_positions_unchecked, Data};
 use crate::model::Model;
 use crate::motion::Motion;
@@ -234,6 +235,22 @@ impl Scene {
         }
         (lo, hi)
     }
+}
+
+/// The frame shown at time `t` (s): the last sample at or before it. `t` must be finite and
+/// within the motion's time span.
+pub fn check_time(scene: &Scene, t: f64) -> Result<usize, ViewError> {
+    let start = scene.frames.first().map_or(0.0, |f| f.time_s);
+    let end = scene.frames.last().map_or(0.0, |f| f.time_s);
+    let tol = 1e-9 * (1.0 + end.abs());
+    if !t.is_finite() || t < start - tol || t > end + tol {
+        return Err(ViewError::TimeOutOfRange {
+            time: t,
+            start,
+            end,
+        });
+    }
+    Ok(scene.frame_at(t))
 }
 
 #[cfg(test)]
