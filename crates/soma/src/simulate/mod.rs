@@ -1,19 +1,20 @@
 //! Simulations of gross human motion: scenarios, integrators, drivers, contact, results.
 
 pub mod contact;
-pub mod dop853;
 pub mod functions;
-pub mod integrate;
+mod integrator;
 pub mod output;
 pub mod record;
 pub mod run;
+mod sampler;
 pub mod scenario;
 mod sci;
-pub mod semi_implicit;
+mod stepper;
 pub mod system;
 pub mod work;
 
-pub use record::{ContactSample, EnergySample, Memory, Recorder, Sample};
+pub use integrator::Tolerances;
+pub use record::{ContactSample, EnergySample, Memory, Recorder, Sample, DRIFT_FLOOR_J};
 pub use run::{run, Method, Outcome, RunSettings};
 pub use scenario::{
     load_scenario, parse_scenario, Scenario, ScenarioError, BUILTIN_SCENARIOS, DEFAULT_SCENARIO,

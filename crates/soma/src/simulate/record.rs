@@ -18,6 +18,11 @@ pub struct ContactSample {
     pub depth: f64,
 }
 
+/// The least reference of the energy balance ([`EnergySample::balance`]) and drift, J: they are
+/// relative to max(|E₀|, `DRIFT_FLOOR_J`), so that a body whose E₀ is near zero has its
+/// balance in J.
+pub const DRIFT_FLOOR_J: f64 = 1.0;
+
 /// Energies at an output time, J.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct EnergySample {

@@ -3,9 +3,9 @@
 
 use super::contact::{default_spheres, ContactSphere, Ground};
 use super::functions::{Spline, TimeFunction};
-use super::integrate::Tolerances;
 use super::run::{Method, RunSettings};
 use super::system::{Driver, Setup, TimedLoad};
+use super::Tolerances;
 use crate::anthropometry;
 use crate::dynamics::{AngleLimits, ExternalLoad, JointProperties, LoadFrame};
 use crate::io::read::{read_text, resolve_source, ReadError, Source, BUILTIN_PREFIX, TEXT_CAP};

@@ -17,23 +17,20 @@
 // Index loops over several arrays at once read closer to the formulas than zipped iterators.
 #![allow(clippy::needless_range_loop)]
 
-use super::contact::{
-    contact_point, ground_contact, ground_force, spring_force, ContactSphere, Ground,
-};
+use super::contact::{ContactSphere, Ground};
 use super::functions::TimeFunction;
 use super::record::{ContactSample, EnergySample};
 use crate::dynamics::{
-    add_point_damping, hybrid_dynamics_aba_unchecked, mass_matrix_crba, passive, DynamicsError,
-    ExternalLoad, Forces, ImplicitDamping, JointProperties, LimitArcs, LoadFrame, PassiveEnergy,
-    Workspace,
+    energy, mass_matrix_crba, DynamicsError, ExternalLoad, JointProperties, LimitArcs,
+    PassiveEnergy, Workspace,
 };
-use crate::kinematics::{
-    momenta, update_positions_unchecked, update_velocities_unchecked, Configuration,
-};
+use crate::kinematics::{momenta, Configuration};
 use crate::model::{Model, RootJoint};
-use crate::rotation::{bryant_matrix, bryant_rate_matrix, bryant_rate_matrix_derivative};
+use crate::rotation::{bryant_matrix, bryant_rate_matrix};
 use nalgebra::{DMatrix, Matrix3, Matrix6, Quaternion, UnitQuaternion, Vector3};
 use thiserror::Error;
+
+mod eval;
 
 /// A joint (or the root's translation) that follows prescribed time functions.
 #[derive(Debug, Clone, PartialEq)]
@@ -178,31 +175,42 @@ pub struct System<'a> {
     limit_arcs: Vec<Option<LimitArcs>>,
 }
 
-/// Length of the state vector for N bodies.
-pub fn state_len(n: usize) -> usize {
-    3 + 4 * n + 3 * n + 3
+/// The quaternion (w, x, y, z) at `o..o + 4` of a state vector, as it is (unchecked).
+fn quat_at(x: &[f64], o: usize) -> UnitQuaternion<f64> {
+    UnitQuaternion::new_unchecked(Quaternion::new(x[o], x[o + 1], x[o + 2], x[o + 3]))
 }
 
-fn quat_at(x: &[f64], i: usize) -> UnitQuaternion<f64> {
-    let o = 3 + 4 * i;
-    UnitQuaternion::new_unchecked(Quaternion::new(x[o], x[o + 1], x[o + 2], x[o + 3]))
+/// Write the quaternion `q` as (w, x, y, z) at `o..o + 4` of a state vector.
+pub(crate) fn write_quat(x: &mut [f64], o: usize, q: &UnitQuaternion<f64>) {
+    x[o] = q.w;
+    x[o + 1] = q.i;
+    x[o + 2] = q.j;
+    x[o + 3] = q.k;
+}
+
+/// The squared norm of the quaternion at `o..o + 4` of a state vector.
+fn norm_squared(x: &[f64], o: usize) -> f64 {
+    x[o] * x[o] + x[o + 1] * x[o + 1] + x[o + 2] * x[o + 2] + x[o + 3] * x[o + 3]
+}
+
+/// The unit quaternion of a rotation matrix (taken as one, unchecked).
+fn quat_of(s: &Matrix3<f64>) -> UnitQuaternion<f64> {
+    UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(*s))
 }
 
 impl<'a> System<'a> {
     /// The system for `model` under `setup`.
     pub fn new(model: &'a Model, setup: &'a Setup) -> System<'a> {
-        let n = model.len();
-        let dof = 3 * n + 3;
+        let layout = model.layout();
+        let (n, dof) = (layout.bodies(), layout.dof());
         let mut driven = vec![false; dof];
         for d in &setup.drivers {
-            for m in 0..3 {
-                driven[3 * d.body + m] = true;
-            }
+            driven[layout.joint(d.body)].fill(true);
         }
         if model.root() == RootJoint::Pinned {
-            driven[0..3].fill(true);
+            driven[layout.root()].fill(true);
         }
-        let prescribed: Vec<bool> = (0..=n).map(|b| driven[3 * b]).collect();
+        let prescribed: Vec<bool> = (0..=n).map(|b| driven[layout.joint(b).start]).collect();
         System {
             model,
             setup,
@@ -243,21 +251,13 @@ impl<'a> System<'a> {
 
     /// The state vector of a configuration and speeds (drivers applied at `t`).
     pub fn pack(&mut self, t: f64, cfg: &Configuration, y: &[f64]) -> Vec<f64> {
-        let n = self.model.len();
-        let mut x = vec![0.0; state_len(n)];
-        x[0..3].copy_from_slice(cfg.p_OO1_0.as_slice());
+        let layout = self.model.layout();
+        let mut x = vec![0.0; layout.state_len()];
+        x[layout.position()].copy_from_slice(cfg.p_OO1_0.as_slice());
         for (i, s) in cfg.S_JK.iter().enumerate() {
-            let q = UnitQuaternion::from_rotation_matrix(
-                &nalgebra::Rotation3::from_matrix_unchecked(*s),
-            );
-            let o = 3 + 4 * i;
-            x[o] = q.w;
-            x[o + 1] = q.i;
-            x[o + 2] = q.j;
-            x[o + 3] = q.k;
+            write_quat(&mut x, layout.quaternion(i + 1).start, &quat_of(s));
         }
-        let o = 3 + 4 * n;
-        x[o..].copy_from_slice(y);
+        x[layout.speeds()].copy_from_slice(y);
         self.apply_drivers_to_state(t, &mut x);
         x
     }
@@ -265,8 +265,8 @@ impl<'a> System<'a> {
     /// Overwrite the driven parts of a state vector with the drivers' values at `t` (after each
     /// step, so that driven joints follow their functions exactly).
     pub fn apply_drivers_to_state(&mut self, t: f64, x: &mut [f64]) {
-        let n = self.model.len();
-        let yo = 3 + 4 * n;
+        let layout = self.model.layout();
+        let yo = layout.speeds().start;
         for d in &self.setup.drivers {
             let v: [[f64; 3]; 3] = [
                 d.functions[0].eval(t),
@@ -279,19 +279,12 @@ impl<'a> System<'a> {
                     x[yo + m] = v[m][1];
                 }
             } else {
-                let i = d.body - 1;
                 let s = bryant_matrix(v[0][0], v[1][0], v[2][0]);
-                let q = UnitQuaternion::from_rotation_matrix(
-                    &nalgebra::Rotation3::from_matrix_unchecked(s),
-                );
-                let o = 3 + 4 * i;
-                x[o] = q.w;
-                x[o + 1] = q.i;
-                x[o + 2] = q.j;
-                x[o + 3] = q.k;
+                write_quat(x, layout.quaternion(d.body).start, &quat_of(&s));
                 let w =
                     bryant_rate_matrix(v[0][0], v[1][0]) * Vector3::new(v[0][1], v[1][1], v[2][1]);
-                x[yo + 3 * d.body..yo + 3 * d.body + 3].copy_from_slice(w.as_slice());
+                let j = layout.joint(d.body);
+                x[yo + j.start..yo + j.end].copy_from_slice(w.as_slice());
             }
         }
         if self.model.root() == RootJoint::Pinned {
@@ -301,11 +294,10 @@ impl<'a> System<'a> {
 
     /// Renormalize the quaternions of a state vector.
     pub fn normalize(&self, x: &mut [f64]) {
-        for i in 0..self.model.len() {
-            let o = 3 + 4 * i;
-            let norm =
-                (x[o] * x[o] + x[o + 1] * x[o + 1] + x[o + 2] * x[o + 2] + x[o + 3] * x[o + 3])
-                    .sqrt();
+        let layout = self.model.layout();
+        for k in 1..=layout.bodies() {
+            let o = layout.quaternion(k).start;
+            let norm = norm_squared(x, o).sqrt();
             if norm > 0.0 {
                 for v in &mut x[o..o + 4] {
                     *v /= norm;
@@ -317,11 +309,9 @@ impl<'a> System<'a> {
     /// Renormalize the quaternions when one of them is further than `tol` from unit length;
     /// true if it did.
     pub fn normalize_if_drifted(&self, x: &mut [f64], tol: f64) -> bool {
-        let drifted = (0..self.model.len()).any(|i| {
-            let o = 3 + 4 * i;
-            let n2 = x[o] * x[o] + x[o + 1] * x[o + 1] + x[o + 2] * x[o + 2] + x[o + 3] * x[o + 3];
-            (n2 - 1.0).abs() > tol
-        });
+        let layout = self.model.layout();
+        let drifted = (1..=layout.bodies())
+            .any(|k| (norm_squared(x, layout.quaternion(k).start) - 1.0).abs() > tol);
         if drifted {
             self.normalize(x);
         }
@@ -330,15 +320,15 @@ impl<'a> System<'a> {
 
     /// Unpack a state vector into `self.cfg` and `self.y`.
     pub(crate) fn unpack(&mut self, x: &[f64]) {
-        let n = self.model.len();
+        let layout = self.model.layout();
         self.cfg.p_OO1_0 = Vector3::new(x[0], x[1], x[2]);
-        for i in 0..n {
-            let q = quat_at(x, i);
+        for k in 1..=layout.bodies() {
+            let q = quat_at(x, layout.quaternion(k).start);
             let norm = q.as_ref().norm();
             let q = UnitQuaternion::new_unchecked(q.into_inner() / norm);
-            self.cfg.S_JK[i] = *q.to_rotation_matrix().matrix();
+            self.cfg.S_JK[k - 1] = *q.to_rotation_matrix().matrix();
         }
-        self.y.copy_from_slice(&x[3 + 4 * n..]);
+        self.y.copy_from_slice(&x[layout.speeds()]);
     }
 
     /// Evaluate ẋ = F(t, x) into `dx`; afterwards `self` holds the kinematics, forces, ẏ and
@@ -388,228 +378,13 @@ impl<'a> System<'a> {
         self.eval(t, x, Some(h), true, dx)
     }
 
-    fn eval(
-        &mut self,
-        t: f64,
-        x: &[f64],
-        implicit: Option<f64>,
-        dynamics: bool,
-        dx: &mut [f64],
-    ) -> Result<(), SimError> {
-        if x.iter().any(|v| !v.is_finite()) {
-            return Err(SimError::Diverged { t });
-        }
-        let n = self.model.len();
-        let dof = 3 * n + 3;
-        if let Some(l) = x[3 + 4 * n..].iter().position(|v| v.abs() > MAX_SPEED) {
-            return Err(SimError::RanAway {
-                t,
-                coordinate: speed_name(self.model, l),
-                value: x[3 + 4 * n + l],
-                limit: MAX_SPEED,
-            });
-        }
-        self.unpack(x);
-        // Drivers: the ẏ they prescribe.
-        self.ydot.fill(0.0);
-        for d in &self.setup.drivers {
-            let v = [
-                d.functions[0].eval(t),
-                d.functions[1].eval(t),
-                d.functions[2].eval(t),
-            ];
-            if d.body == 0 {
-                for m in 0..3 {
-                    self.ydot[m] = v[m][2];
-                }
-            } else {
-                let (a, b) = (v[0][0], v[1][0]);
-                let rates = Vector3::new(v[0][1], v[1][1], v[2][1]);
-                let acc = Vector3::new(v[0][2], v[1][2], v[2][2]);
-                // ŷ = W θ̇, so dŷ/dt = W θ̈ + Ẇ θ̇.
-                let w = bryant_rate_matrix(a, b);
-                let wd = bryant_rate_matrix_derivative(a, b, v[0][1], v[1][1]);
-                let yd = w * acc + wd * rates;
-                self.ydot[3 * d.body..3 * d.body + 3].copy_from_slice(yd.as_slice());
-            }
-        }
-        // Kinematics for the contact forces.
-        update_positions_unchecked(self.model, &self.cfg, &mut self.ws.kin);
-        update_velocities_unchecked(self.model, &self.y, &mut self.ws.kin);
-        // Passive joint moments.
-        self.tau.fill(0.0);
-        self.passive = if let Some(h) = implicit {
-            let e = passive(
-                self.model,
-                &self.cfg,
-                &self.y,
-                &self.setup.joints,
-                Some(&self.limit_arcs),
-                &mut self.tau,
-                Some(&mut self.joint_damping),
-                Some(&mut self.joint_stiffness),
-            );
-            // The springs at the end of the step, linearized: τ(q⁺) ≈ τ - h K ŷ⁺ with
-            // ŷ⁺ = ŷ + h a, so -h K ŷ joins τ (in `tau_step`: `tau` stays the moments at
-            // this state) and h K joins the damping C.
-            self.tau_step.copy_from_slice(&self.tau);
-            for (i, k) in self.joint_stiffness.iter().enumerate() {
-                let w = Vector3::new(self.y[3 * i + 3], self.y[3 * i + 4], self.y[3 * i + 5]);
-                let dt = k * w * h;
-                for m in 0..3 {
-                    self.tau_step[3 * i + 3 + m] -= dt[m];
-                }
-                self.joint_damping[i] += k * h;
-            }
-            e
-        } else {
-            passive(
-                self.model,
-                &self.cfg,
-                &self.y,
-                &self.setup.joints,
-                Some(&self.limit_arcs),
-                &mut self.tau,
-                None,
-                None,
-            )
-        };
-        if implicit.is_some() {
-            self.body_damping.fill(Matrix6::zeros());
-        }
-        // External loads: timed loads and contacts.
-        self.loads.clear();
-        for l in &self.setup.loads {
-            if t >= l.start && t <= l.end {
-                self.loads.push(l.load);
-            }
-        }
-        self.contact_energy = 0.0;
-        self.dissipation = self.passive.dissipation;
-        for (c, sample) in self.setup.contacts.iter().zip(self.contacts.iter_mut()) {
-            let i = c.body - 1;
-            let kin = &self.ws.kin;
-            let (p, v) = contact_point(kin, c);
-            // Implicit: the contact's damping C and stiffness K at the end of the step,
-            // linearized as for the joints: F(p⁺, v⁺) ≈ F - h K v - h (C + h K) a_P.
-            let (f, depth, applied) = if let Some(h) = implicit {
-                let g = ground_contact(&self.setup.ground, &p, &v);
-                if g.depth > 0.0 {
-                    let p_o1p = p - kin.p_OOk_0[0];
-                    add_point_damping(
-                        &mut self.body_damping[i],
-                        &p_o1p,
-                        &(g.damping + g.stiffness * h),
-                    );
-                }
-                (g.force, g.depth, g.force - g.stiffness * v * h)
-            } else {
-                let (f, depth) = ground_force(&self.setup.ground, &p, &v);
-                (f, depth, f)
-            };
-            sample.point = p;
-            sample.force = f;
-            sample.depth = depth;
-            if depth > 0.0 {
-                // Stored: the spring k δ^n's potential; dissipated: minus the power of the
-                // force on P less the spring's -dV/dt = k δ^n v_z (the normal damping, the
-                // clamp that keeps F_n ≥ 0, and friction).
-                let g = &self.setup.ground;
-                let spring = spring_force(g, depth);
-                self.contact_energy += spring * depth / (g.exponent + 1.0);
-                self.dissipation -= f.dot(&v) - spring * v.z;
-                let S = kin.S_0K[i];
-                self.loads.push(ExternalLoad {
-                    body: c.body,
-                    p_OkP_K: S.transpose() * (p - kin.p_OOk_0[i]),
-                    force: applied,
-                    moment: Vector3::zeros(),
-                    frame: LoadFrame::Inertial,
-                });
-            }
-        }
-        let tau_dynamics = if implicit.is_some() {
-            &self.tau_step
-        } else {
-            &self.tau
-        };
-        let forces = Forces {
-            gravity: self.setup.gravity,
-            tau: tau_dynamics,
-            external: &self.loads,
-        };
-        let at = |source| SimError::Dynamics { t, source };
-        if dynamics {
-            // Forward dynamics, or mixed forward and inverse dynamics with drivers, in one
-            // O(N) pass (hybrid articulated body algorithm): the free speeds' accelerations,
-            // and the generalized forces the driven joints take; the drivers supply those
-            // minus the passive moments. With the damping taken at the end of an implicit
-            // step of length h.
-            let damping = implicit.map(|h| ImplicitDamping {
-                h,
-                joint: &self.joint_damping,
-                body: &self.body_damping,
-            });
-            // The configuration comes from unit quaternions, the state was checked finite above,
-            // and the positions are those of this configuration (computed for the contacts).
-            hybrid_dynamics_aba_unchecked(
-                self.model,
-                &self.y,
-                &forces,
-                &self.prescribed,
-                &self.ydot,
-                damping.as_ref(),
-                &mut self.ws,
-            )
-            .map_err(at)?;
-            self.ydot.copy_from_slice(self.ws.ydot.as_slice());
-            for l in 0..dof {
-                self.driver_moments[l] = if self.driven[l] {
-                    self.ws.tau[l] - tau_dynamics[l]
-                } else {
-                    0.0
-                };
-            }
-        }
-        // ẋ: the implicit step turns the orientations itself and reads only ẏ; a sample
-        // without the dynamics reads none of it.
-        let yo = 3 + 4 * n;
-        dx[yo..].copy_from_slice(&self.ydot);
-        if implicit.is_some() || !dynamics {
-            return if dx[yo..].iter().all(|v| v.is_finite()) {
-                Ok(())
-            } else {
-                Err(SimError::Diverged { t })
-            };
-        }
-        dx[0..3].copy_from_slice(&self.y[0..3]);
-        for i in 0..n {
-            let q = quat_at(x, i);
-            let w_hat = Vector3::new(self.y[3 * i + 3], self.y[3 * i + 4], self.y[3 * i + 5]);
-            let w_k: Vector3<f64> = self.cfg.S_JK[i].transpose() * w_hat;
-            // q̇ = ½ q ⊗ (0, ω_K).
-            let (qw, qv) = (q.w, Vector3::new(q.i, q.j, q.k));
-            let dw = -0.5 * qv.dot(&w_k);
-            let dv = (w_k * qw + qv.cross(&w_k)) * 0.5;
-            let o = 3 + 4 * i;
-            dx[o] = dw;
-            dx[o + 1] = dv.x;
-            dx[o + 2] = dv.y;
-            dx[o + 3] = dv.z;
-        }
-        if dx.iter().any(|v| !v.is_finite()) {
-            return Err(SimError::Diverged { t });
-        }
-        Ok(())
-    }
-
     /// Set the free speeds of a state so that the generalized momenta of the free coordinates are
     /// zero given the driven speeds: y_F = -M_FF⁻¹ M_FP y_P. For a free-floating body this
     /// makes its linear and angular momentum zero while its driven joints already move (a body
     /// "at rest" whose arms start moving at t = 0).
     pub fn zero_momentum_speeds(&mut self, x: &mut [f64]) -> Result<(), SimError> {
-        let n = self.model.len();
-        let dof = 3 * n + 3;
+        let layout = self.model.layout();
+        let dof = layout.dof();
         self.unpack(x);
         let at = |source| SimError::Dynamics { t: 0.0, source };
         mass_matrix_crba(self.model, &self.cfg, &mut self.ws).map_err(at)?;
@@ -617,7 +392,7 @@ impl<'a> System<'a> {
         // Once per run: allocating here is fine.
         let free: Vec<usize> = (0..dof).filter(|&l| !self.driven[l]).collect();
         let nf = free.len();
-        let yo = 3 + 4 * n;
+        let yo = layout.speeds().start;
         let mut mff = DMatrix::zeros(nf, nf);
         let mut rhs = nalgebra::DVector::zeros(nf);
         for (a, &fa) in free.iter().enumerate() {
@@ -642,29 +417,23 @@ impl<'a> System<'a> {
         Ok(())
     }
 
-    /// Energies of the state last evaluated by [`System::rhs`].
-    pub fn energy(&self) -> EnergySample {
-        let kin = &self.ws.kin;
-        let kinetic = crate::kinematics::kinetic_energy(self.model, kin);
-        let potential: f64 = self
-            .model
-            .bodies()
-            .iter()
-            .enumerate()
-            .map(|(i, b)| -b.mass * self.setup.gravity.dot(&kin.p_OGk_0[i]))
-            .sum();
+    /// Energies of the state last evaluated by [`System::rhs`] (those of
+    /// [`crate::dynamics::energy`], the joints' springs and limits, and the contacts), J;
+    /// `dissipated` and `balance` are left to the run loop.
+    pub fn energy(&self) -> Result<EnergySample, DynamicsError> {
+        let e = energy(self.model, &self.setup.gravity, &self.ws)?;
         let elastic = self.passive.spring;
-        EnergySample {
-            kinetic,
-            potential,
+        Ok(EnergySample {
+            kinetic: e.kinetic,
+            potential: e.potential,
             elastic,
-            total: kinetic + potential + elastic,
+            total: e.kinetic + e.potential + elastic,
             contact: self.contact_energy,
             limit: self.passive.limit,
             // The run loop adds the work dissipated and the balance.
             dissipated: 0.0,
             balance: 0.0,
-        }
+        })
     }
 
     /// Momenta of the state last evaluated.
@@ -676,9 +445,4 @@ impl<'a> System<'a> {
     pub fn configuration(&self) -> &Configuration {
         &self.cfg
     }
-}
-
-/// S_JK of body index i of a state vector.
-pub fn orientation_of(x: &[f64], i: usize) -> Matrix3<f64> {
-    *quat_at(x, i).to_rotation_matrix().matrix()
 }

@@ -3,7 +3,7 @@
 
 use super::contact::{default_spheres, Ground};
 use super::functions::TimeFunction;
-use super::integrate::Tolerances;
+use super::Tolerances;
 use super::*;
 use crate::anthropometry::load_builtin;
 use crate::dynamics::JointProperties;

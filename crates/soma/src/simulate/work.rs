@@ -211,8 +211,8 @@ impl WorkEstimate {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::simulate::integrate::Tolerances;
     use crate::simulate::output::{OutputFolder, RunInfo, RunStatus};
+    use crate::simulate::Tolerances;
     use crate::test_util::builtin_scenario;
     use std::sync::atomic::AtomicBool;
 

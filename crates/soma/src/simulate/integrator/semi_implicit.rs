@@ -30,25 +30,13 @@
 //! fast (impacts, a limit taking hold) and grow to max_step where they change slowly; the
 //! error of the smooth phases is then that of a fixed step of max_step.
 
-use super::integrate::Tolerances;
-use super::system::{SimError, System};
+use super::Tolerances;
+use crate::simulate::system::{SimError, System};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
-/// One step of length `h` from (t, x), in place. `dx` is scratch of the state's length.
-/// Allocates nothing.
-pub fn semi_implicit_euler_step(
-    sys: &mut System,
-    t: f64,
-    x: &mut [f64],
-    h: f64,
-    dx: &mut [f64],
-) -> Result<(), SimError> {
-    sys.rhs_implicit(t, x, h, dx)?;
-    advance(sys, t, x, h, dx)
-}
-
-/// The rest of [`semi_implicit_euler_step`] once `dx` holds the implicit accelerations
-/// ([`System::rhs_implicit`] at (t, x) and h): the new speeds, O1 and orientations, in place.
+/// The rest of one step of length `h` from (t, x), in place, once `dx` holds the implicit
+/// accelerations ([`System::rhs_implicit`] at (t, x) and h): the new speeds, O1 and
+/// orientations. Allocates nothing.
 pub(crate) fn advance(
     sys: &System,
     t: f64,
@@ -56,8 +44,8 @@ pub(crate) fn advance(
     h: f64,
     dx: &[f64],
 ) -> Result<(), SimError> {
-    let n = sys.model.len();
-    let yo = 3 + 4 * n;
+    let layout = sys.model.layout();
+    let yo = layout.speeds().start;
     // y⁺ = y + h a.
     for l in yo..x.len() {
         x[l] += h * dx[l];
@@ -67,10 +55,11 @@ pub(crate) fn advance(
         x[m] += h * x[yo + m];
     }
     // Orientations: q⁺ = q ⊗ exp(½ h ω_K⁺), ω_K⁺ = S_JKᵀ ω̂⁺ (S_JK at the start of the step).
-    for i in 0..n {
-        let o = 3 + 4 * i;
-        let w_hat = Vector3::new(x[yo + 3 * i + 3], x[yo + 3 * i + 4], x[yo + 3 * i + 5]);
-        let w_k: Vector3<f64> = sys.cfg.S_JK[i].transpose() * w_hat;
+    for k in 1..=layout.bodies() {
+        let o = layout.quaternion(k).start;
+        let w = yo + layout.joint(k).start;
+        let w_hat = Vector3::new(x[w], x[w + 1], x[w + 2]);
+        let w_k: Vector3<f64> = sys.cfg.S_JK[k - 1].transpose() * w_hat;
         let q = UnitQuaternion::new_normalize(Quaternion::new(x[o], x[o + 1], x[o + 2], x[o + 3]));
         let q_new = q * exp_half(&(w_k * h));
         x[o] = q_new.w;
