@@ -1,9 +1,11 @@
 //! `soma simulate`: run a scenario (a file or a built-in) and write its results folder.
 
 use crate::CliError;
-use soma::simulate::output::{summary_text, OutputFolder, RunInfo, RunStatus, MAX_DIGITS};
+use soma::simulate::output::{
+    bytes_per_number, numbers_per_row, summary_text, OutputFolder, RunInfo, RunStatus, MAX_DIGITS,
+};
 use soma::simulate::{
-    estimate_work, load_scenario, run, Method, Outcome, WorkLimits, BUILTIN_SCENARIOS,
+    estimate_work, load_scenario, run, Method, Outcome, RowSize, WorkLimits, BUILTIN_SCENARIOS,
     DEFAULT_SCENARIO,
 };
 use std::io::IsTerminal;
@@ -74,8 +76,11 @@ pub fn simulate(
         }
         sc.settings.duration = d;
     }
-    let estimate =
-        estimate_work(&sc.model, &sc.setup, &sc.settings).with_digits(digits.map(|n| n as usize));
+    let row = RowSize {
+        numbers: numbers_per_row(sc.model.len(), sc.setup.contacts.len()),
+        bytes_per_number: bytes_per_number(digits.map(|n| n as usize)),
+    };
+    let estimate = estimate_work(&sc.settings, row);
     let work_limits = WorkLimits {
         max_bytes: limits.max_output_gb * 1e9,
         max_steps: limits.max_steps,

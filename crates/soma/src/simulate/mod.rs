@@ -20,7 +20,7 @@ pub use scenario::{
     load_scenario, parse_scenario, Scenario, ScenarioError, BUILTIN_SCENARIOS, DEFAULT_SCENARIO,
 };
 pub use system::{Driver, Setup, SimError, System, TimedLoad, MAX_SPEED};
-pub use work::{estimate_work, WorkError, WorkEstimate, WorkLimits};
+pub use work::{estimate_work, RowSize, WorkError, WorkEstimate, WorkLimits};
 
 #[cfg(test)]
 mod tests;

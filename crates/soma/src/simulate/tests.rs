@@ -70,9 +70,9 @@ fn simulate(
 fn lying_flat(m: &Model, height: f64) -> (Setup, Configuration) {
     let mut s = setup(m);
     s.contacts = default_spheres(m);
-    let mut q = vec![0.0; 3 * m.len() + 3];
-    q[2] = height;
-    q[4] = -std::f64::consts::FRAC_PI_2 + 1e-3;
+    let mut q = vec![0.0; m.layout().dof()];
+    q[m.coordinate_index("root.z").unwrap()] = height;
+    q[m.coordinate_index("pelvis.beta").unwrap()] = -std::f64::consts::FRAC_PI_2 + 1e-3;
     (s, Configuration::from_coordinates(m, &q).unwrap())
 }
 
@@ -285,10 +285,10 @@ fn quiet_standing(method: Method) {
     // spring-dampers whose neutral posture is this one (the feet flat, the body leaning), and
     // the soles start pressed 8 mm into the ground (about the static depth).
     let lean = 4.5f64.to_radians();
-    let mut q = vec![0.0; 3 * m.len() + 3];
-    q[4] = lean;
-    q[3 * 14 + 1] = -lean;
-    q[3 * 17 + 1] = -lean;
+    let mut q = vec![0.0; m.layout().dof()];
+    q[m.coordinate_index("pelvis.beta").unwrap()] = lean;
+    q[m.coordinate_index("right_ankle.beta").unwrap()] = -lean;
+    q[m.coordinate_index("left_ankle.beta").unwrap()] = -lean;
     let mut s = setup(&m);
     s.contacts = default_spheres(&m);
     let ankle = crate::rotation::bryant_matrix(0.0, -lean, 0.0);
@@ -740,22 +740,19 @@ fn limit_bounces_conserve_energy_at_nonzero_beta_for_every_sequence() {
     use crate::dynamics::AngleLimits;
     use crate::rotation::Sequence;
     let m = male();
-    let wrist = m
-        .bodies()
-        .iter()
-        .position(|b| b.joint == "left_wrist")
-        .unwrap();
-    let mut q = vec![0.0; 54];
-    q[3 * wrist + 4] = 40f64.to_radians();
+    let body = m.find_joint("left_wrist").unwrap().number;
+    let wrist = m.layout().joint(body).start;
+    let mut q = vec![0.0; m.layout().dof()];
+    q[wrist + 1] = 40f64.to_radians();
     let cfg = Configuration::from_coordinates(&m, &q).unwrap();
-    let mut y = vec![0.0; 54];
-    y[3 * wrist + 3] = 6.0;
-    y[3 * wrist + 5] = 4.0;
+    let mut y = vec![0.0; m.layout().dof()];
+    y[wrist] = 6.0;
+    y[wrist + 2] = 4.0;
     // The six Tait-Bryan sequences.
     for sequence in Sequence::ALL[..6].iter().copied() {
         let mut s = setup(&m);
         s.gravity = Vector3::zeros();
-        s.joints[wrist] = Some(JointProperties {
+        s.joints[body - 1] = Some(JointProperties {
             limits: Some(AngleLimits {
                 lower: [-30f64.to_radians(), -3.0, -3.0],
                 upper: [30f64.to_radians(), 3.0, 3.0],

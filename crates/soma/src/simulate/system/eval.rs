@@ -90,18 +90,12 @@ impl System<'_> {
     /// moments the step's dynamics take.
     fn passive_moments(&mut self, implicit: Option<f64>) {
         self.tau.fill(0.0);
-        let Some(h) = implicit else {
-            self.passive = passive(
-                self.model,
-                &self.cfg,
-                &self.y,
-                &self.setup.joints,
-                Some(&self.limit_arcs),
-                &mut self.tau,
-                None,
-                None,
-            );
-            return;
+        let (damping, stiffness) = match implicit {
+            Some(_) => (
+                Some(&mut self.joint_damping[..]),
+                Some(&mut self.joint_stiffness[..]),
+            ),
+            None => (None, None),
         };
         self.passive = passive(
             self.model,
@@ -110,9 +104,12 @@ impl System<'_> {
             &self.setup.joints,
             Some(&self.limit_arcs),
             &mut self.tau,
-            Some(&mut self.joint_damping),
-            Some(&mut self.joint_stiffness),
+            damping,
+            stiffness,
         );
+        let Some(h) = implicit else {
+            return;
+        };
         // The springs at the end of the step, linearized: τ(q⁺) ≈ τ - h K ŷ⁺ with
         // ŷ⁺ = ŷ + h a, so -h K ŷ joins τ (in `tau_step`: `tau` stays the moments at
         // this state) and h K joins the damping C.
