@@ -3,8 +3,8 @@
 //! to stdout or atomically to a file.
 
 use crate::CliError;
+use soma::io::atomic::{write_atomic_in_existing_folder, AtomicError};
 use soma::io::export::{export, Format};
-use std::io::Write;
 use std::path::Path;
 
 /// A format name for the command line.
@@ -46,47 +46,23 @@ pub fn run(model: &str, to: ExportFormat, out: Option<&str>) -> Result<String, C
 }
 
 /// Write `bytes` to `path` through a temporary file in the same directory, renamed over `path`
-/// only once it is complete: a failure leaves any existing file as it was and no partial file.
+/// only once it is complete (`soma::io::atomic`): a failure leaves any existing file as it was
+/// and no partial file. The directory must exist.
 pub(crate) fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
-    let shown = path.display();
-    let name = path
-        .file_name()
-        .ok_or_else(|| CliError(format!("{shown}: not a file name")))?;
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => std::path::PathBuf::from("."),
-    };
-    if dir.exists() && !dir.is_dir() {
-        return Err(CliError(format!(
-            "{shown}: cannot write: {} is not a directory",
-            dir.display()
-        )));
-    }
-    if !dir.is_dir() {
-        return Err(CliError(format!(
-            "{shown}: cannot write: the directory {} does not exist",
-            dir.display()
-        )));
-    }
-    if path.is_dir() {
-        return Err(CliError(format!(
-            "{shown}: cannot write: it is a directory"
-        )));
-    }
-    let tmp = dir.join(format!(
-        ".{}.soma-tmp-{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = (|| -> std::io::Result<()> {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(CliError(format!("{shown}: cannot write: {e}")));
-    }
-    Ok(())
+    write_atomic_in_existing_folder(path, bytes).map_err(|e| {
+        let shown = path.display();
+        CliError(match e {
+            AtomicError::NotAFileName { .. } => format!("{shown}: not a file name"),
+            AtomicError::NotAFolder { folder, .. } => format!(
+                "{shown}: cannot write: {} is not a directory",
+                folder.display()
+            ),
+            AtomicError::NoFolder { folder, .. } => format!(
+                "{shown}: cannot write: the directory {} does not exist",
+                folder.display()
+            ),
+            AtomicError::IsAFolder { .. } => format!("{shown}: cannot write: it is a directory"),
+            AtomicError::Io { source, .. } => format!("{shown}: cannot write: {source}"),
+        })
+    })
 }

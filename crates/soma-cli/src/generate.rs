@@ -8,7 +8,6 @@ use soma::anthropometry::geometric::measurements::load_measurements;
 use soma::anthropometry::geometric::yeadon::yeadon_model;
 use soma::anthropometry::scaling::Subject;
 use soma::anthropometry::tables::{generate, generated_toml, Sex, TableKind};
-use std::io::Write;
 use std::path::Path;
 
 /// The options of `soma generate`.
@@ -133,35 +132,8 @@ pub fn run(
 }
 
 /// Write `text` to `path` so that a reader sees the old file or the whole new one, never a
-/// part: a temporary file in the same folder, flushed, then renamed over `path`.
+/// part (`soma::io::atomic`: a temporary file in the same folder, synced, then renamed over
+/// `path`).
 fn write_atomic(path: &Path, text: &str) -> Result<(), CliError> {
-    let shown = path.display();
-    let name = path
-        .file_name()
-        .ok_or_else(|| CliError(format!("cannot write {shown}: not a file name")))?;
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    if path.is_dir() {
-        return Err(CliError(format!("cannot write {shown}: it is a folder")));
-    }
-    let tmp = dir.join(format!(
-        ".{}.tmp-{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = (|| {
-        let mut f = std::fs::OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(&tmp)?;
-        f.write_all(text.as_bytes())?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    result.map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        CliError(format!("cannot write {shown}: {e}"))
-    })
+    soma::io::atomic::write_atomic(path, text.as_bytes()).map_err(CliError::from)
 }

@@ -1,5 +1,6 @@
 //! Model files, motion files, exporters and importers.
 //!
+//! - [`atomic`]: files written completely or not at all (a temporary file, synced, renamed).
 //! - [`export`]: a model to URDF, MJCF (MuJoCo), OpenSim 4.x `.osim` and biorbd `.bioMod`
 //!   (docs/export.md).
 //! - [`read`]: reading a user's file (regular files only, with a size cap) and the rule that
@@ -7,6 +8,7 @@
 //! - [`import`]: motions from OpenSim `.mot`/`.sto`, BVH and C3D markers
 //!   (docs/motion-import.md).
 
+pub mod atomic;
 pub mod export;
 pub mod import;
 pub mod read;
