@@ -1,7 +1,8 @@
 //! `soma simulate`: run a scenario (a file or a built-in) and write its results folder.
 
 use crate::CliError;
-use soma::simulate::output::{summary_text, OutputFolder, RunInfo, RunStatus, MAX_DIGITS};
+use soma::results::{row_size, summary_text, OutputFolder, RunInfo, RunStatus, MAX_DIGITS};
+use soma::view::ResultPlots;
 use soma::simulate::{
     estimate_work, load_scenario, run, Method, Outcome, WorkLimits, BUILTIN_SCENARIOS,
     DEFAULT_SCENARIO,
@@ -74,8 +75,12 @@ pub fn simulate(
         }
         sc.settings.duration = d;
     }
-    let estimate =
-        estimate_work(&sc.model, &sc.setup, &sc.settings).with_digits(digits.map(|n| n as usize));
+    let row = row_size(
+        &sc.model,
+        sc.setup.contacts.len(),
+        digits.map(|n| n as usize),
+    );
+    let estimate = estimate_work(&sc.settings, row);
     let work_limits = WorkLimits {
         max_bytes: limits.max_output_gb * 1e9,
         max_steps: limits.max_steps,
@@ -147,7 +152,7 @@ pub fn simulate(
         let _ = ctrlc::set_handler(move || {
             if stop.swap(true, Ordering::SeqCst) {
                 if holding.load(Ordering::SeqCst) {
-                    soma::simulate::output::remove_unfinished(&dir);
+                    soma::results::remove_unfinished(&dir);
                 }
                 std::process::exit(130);
             }
@@ -217,7 +222,7 @@ pub fn simulate(
             )));
         }
     };
-    let summary = folder.finish(status)?;
+    let summary = folder.finish(status, &ResultPlots)?;
     let mut text = summary_text(&summary);
     text.push_str(&format!("\n{note}\nresults in {}\n", out.display()));
     Ok(Report { text, code })

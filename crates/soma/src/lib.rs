@@ -16,6 +16,7 @@ pub mod model;
 pub mod motion;
 pub mod notation;
 pub mod pose;
+pub mod results;
 pub mod rotation;
 pub mod signal;
 pub mod simulate;

@@ -399,7 +399,7 @@ fn the_page_documents_the_command_and_results() {
         "SIGTERM",
         "`model_source`",
         "`model_hash`",
-        soma::simulate::output::LOCK_FILE,
+        soma::results::LOCK_FILE,
     ] {
         assert!(doc.contains(s), "{DOC} does not contain {s:?}");
     }
@@ -408,7 +408,7 @@ fn the_page_documents_the_command_and_results() {
     assert!(doc.contains("| `--max-output-gb GB` | `4` |"));
     assert_eq!(soma::simulate::work::DEFAULT_MAX_STEPS, 1e9);
     assert!(doc.contains("| `--max-steps N` | `1e9` |"));
-    for (file, _) in soma::simulate::output::FILES {
+    for (file, _) in soma::results::FILES {
         assert!(doc.contains(&format!("`{file}`")), "{DOC}: no {file}");
     }
     for (name, _) in builtins() {

@@ -45,6 +45,11 @@ pub struct EnergySample {
     pub balance: f64,
 }
 
+/// Relative energy drift is (E - E0) / max(|E0|, this), J: a floor for runs whose initial
+/// energy is (near) zero, e.g. a body at rest in zero gravity (also the floor of
+/// [`EnergySample::balance`]).
+pub const DRIFT_FLOOR_J: f64 = 1.0;
+
 /// The state and derived quantities of a simulation at one output time, SI units.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sample<'a> {

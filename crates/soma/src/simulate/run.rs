@@ -5,7 +5,7 @@ use super::dop853;
 use super::integrate::{
     dense, dopri5_attempt, fsal, rk4_step, Attempt, Stages, Tolerances, DOPRI5_B,
 };
-use super::output::DRIFT_FLOOR_J;
+use super::record::DRIFT_FLOOR_J;
 use super::record::{Recorder, Sample};
 use super::semi_implicit::{advance, StepControl};
 use super::system::{state_len, Setup, SimError, System};

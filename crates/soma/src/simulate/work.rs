@@ -6,10 +6,7 @@
 //!
 //! Counts are floats: the requests being checked may exceed any integer type.
 
-use super::output::{bytes_per_number, numbers_per_row, BYTES_PER_NUMBER};
 use super::run::{fixed_steps, steps_per_output, Method, RunSettings};
-use super::system::Setup;
-use crate::model::Model;
 use thiserror::Error;
 
 /// The default limit of the results files' size, bytes (4 GB): a 60 s run of the 17-segment
@@ -20,15 +17,25 @@ pub const DEFAULT_MAX_OUTPUT_BYTES: f64 = 4e9;
 /// takes 6e6.
 pub const DEFAULT_MAX_STEPS: f64 = 1e9;
 
+/// The size of one output row of the results a run writes, for the estimate: the writer's
+/// layout gives it (`crate::results::row_size`), so the engine knows no file format.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RowSize {
+    /// The numbers in one row of all the streamed files together, times included.
+    pub numbers: usize,
+    /// The bytes of one number with its separator.
+    pub bytes_per_number: f64,
+}
+
 /// The estimated cost of a run ([`estimate_work`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WorkEstimate {
     /// Output samples, the rows of each file: round(duration × output_rate) + 1.
     pub rows: f64,
-    /// The numbers in one row of all the files together ([`numbers_per_row`]).
+    /// The numbers in one row of all the files together ([`RowSize::numbers`]).
     pub numbers_per_row: usize,
     /// The size of the streamed results files, bytes: rows × numbers per row ×
-    /// [`BYTES_PER_NUMBER`] (the plots and summaries add a few hundred kB at most).
+    /// [`RowSize::bytes_per_number`] (the plots and summaries add a few hundred kB at most).
     pub bytes: f64,
     /// Integration steps: exact for the fixed-step methods (`rk4`, `semi-implicit-euler`),
     /// a lower bound for the adaptive ones (duration / max_step, and for
@@ -120,13 +127,14 @@ fn resolvable_step(t_end: f64) -> f64 {
     }
 }
 
-/// Estimate the cost of running `model` under `setup` with `settings` (see [`WorkEstimate`]).
-pub fn estimate_work(model: &Model, setup: &Setup, settings: &RunSettings) -> WorkEstimate {
+/// Estimate the cost of a run with `settings` whose results rows are of size `row` (see
+/// [`WorkEstimate`]).
+pub fn estimate_work(settings: &RunSettings, row: RowSize) -> WorkEstimate {
     let (duration, rate) = (settings.duration, settings.output_rate);
     let outputs = (duration * rate).round();
     let rows = outputs + 1.0;
-    let numbers = numbers_per_row(model.len(), setup.contacts.len());
-    let bytes = rows * numbers as f64 * BYTES_PER_NUMBER;
+    let numbers = row.numbers;
+    let bytes = rows * numbers as f64 * row.bytes_per_number;
     let (steps, steps_exact) = match settings.method {
         Method::Rk4 { step } | Method::SemiImplicitEuler { step } => {
             let h = 1.0 / rate / steps_per_output(step, rate);
@@ -145,15 +153,6 @@ pub fn estimate_work(model: &Model, setup: &Setup, settings: &RunSettings) -> Wo
 }
 
 impl WorkEstimate {
-    /// The same estimate for files written with `digits` significant digits
-    /// ([`bytes_per_number`]; None: the default format).
-    pub fn with_digits(self, digits: Option<usize>) -> WorkEstimate {
-        WorkEstimate {
-            bytes: self.rows * self.numbers_per_row as f64 * bytes_per_number(digits),
-            ..self
-        }
-    }
-
     /// Refuse a run of `settings` (those estimated) that exceeds `limits`, or whose
     /// `min_step` the time cannot resolve at the end time: the size first, then the steps,
     /// then the smallest step.
@@ -212,15 +211,14 @@ impl WorkEstimate {
 mod tests {
     use super::*;
     use crate::simulate::integrate::Tolerances;
-    use crate::simulate::output::{OutputFolder, RunInfo, RunStatus};
     use crate::test_util::builtin_scenario;
-    use std::sync::atomic::AtomicBool;
 
     fn check(name: &str, edit: impl FnOnce(&mut RunSettings)) -> Result<WorkEstimate, WorkError> {
         let (sc, _) = builtin_scenario(name);
         let mut settings = sc.settings;
         edit(&mut settings);
-        let e = estimate_work(&sc.model, &sc.setup, &settings);
+        let row = crate::results::row_size(&sc.model, sc.setup.contacts.len(), None);
+        let e = estimate_work(&settings, row);
         e.check(&settings, &WorkLimits::default()).map(|()| e)
     }
 
@@ -308,58 +306,5 @@ mod tests {
             3.0 - resolvable_step(3.0) / 2.0 + resolvable_step(3.0)
                 > 3.0 - resolvable_step(3.0) / 2.0
         );
-    }
-
-    #[test]
-    fn the_size_estimate_follows_the_files_written() {
-        // A real short run of every built-in scenario: the streamed files' size is within
-        // 15% of the estimate, and the rows are those estimated.
-        for name in ["fall", "drop", "lift"] {
-            let (sc, y0) = builtin_scenario(name);
-            let settings = RunSettings {
-                duration: 0.2,
-                ..sc.settings
-            };
-            let e = estimate_work(&sc.model, &sc.setup, &settings);
-            let dir = std::env::temp_dir()
-                .join(format!("soma-work-estimate-{name}-{}", std::process::id()));
-            let _ = std::fs::remove_dir_all(&dir);
-            let mut out = OutputFolder::create(&dir, &sc.model, &RunInfo::default()).unwrap();
-            crate::simulate::run(
-                &sc.model,
-                &sc.setup,
-                &sc.initial.configuration,
-                &y0,
-                &settings,
-                &mut out,
-                &AtomicBool::new(false),
-                &mut |_| {},
-            )
-            .unwrap();
-            let s = out.finish(RunStatus::Completed).unwrap();
-            assert_eq!(s.samples as f64, e.rows, "{name}");
-            let mut bytes = 0u64;
-            let mut numbers = 0usize;
-            for file in [
-                "trajectory.csv",
-                "trajectory.mot",
-                "joint_moments.csv",
-                "contacts.csv",
-                "energy.csv",
-                "momentum.csv",
-            ] {
-                let text = std::fs::read_to_string(dir.join(file)).unwrap();
-                let last = text.lines().last().unwrap();
-                numbers += last.split([',', '\t']).count();
-                bytes += text.len() as u64;
-            }
-            assert_eq!(numbers, e.numbers_per_row, "{name}");
-            let ratio = bytes as f64 / e.bytes;
-            assert!(
-                (0.85..1.15).contains(&ratio),
-                "{name}: {bytes} bytes, {ratio}"
-            );
-            let _ = std::fs::remove_dir_all(&dir);
-        }
     }
 }

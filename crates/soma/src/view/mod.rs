@@ -1,22 +1,25 @@
 //! Pictures of the body: a self-contained HTML page that shows a motion in 3D ([`html`]), a
-//! PNG snapshot drawn in Rust ([`raster`]), plots of a results folder ([`plot`]), and the
-//! reader of `soma simulate`'s results folder ([`results`]). All are built on a
+//! PNG snapshot drawn in Rust ([`raster`]), plots of a results folder ([`plot`], and the
+//! folder's own plots, [`ResultPlots`]), drawn by the generic SVG charting of [`chart`]. The
+//! pictures of the body are built on a
 //! [`Motion`] of a [`Model`] (a pose is a motion of one frame), through its [`Scene`]: each
 //! body's ellipsoid of equal inertia and the sticks of a stick figure at each frame.
 
 pub mod glyph_backend;
+pub mod chart;
 pub mod html;
 pub mod plot;
 pub mod raster;
-pub mod results;
+pub mod result_plots;
 pub mod scene;
 
 pub use html::{view_html, HtmlOptions};
 pub use raster::{view_png, PngOptions, ViewDirection};
-pub use results::{read_results, read_table, ResultsFolder, Table};
+pub use result_plots::ResultPlots;
 pub use scene::{equal_inertia_ellipsoid, Ellipsoid, Frame, Scene, SceneBody};
 
 use crate::model::Model;
+use crate::results::ReadError;
 use crate::motion::Motion;
 use std::path::PathBuf;
 use thiserror::Error;
@@ -44,61 +47,6 @@ impl Style {
 /// Why a picture or plot cannot be made: the file, the line or column, and the rule.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ViewError {
-    /// The results folder does not exist.
-    #[error("{}: no such results folder", .0.display())]
-    MissingFolder(PathBuf),
-    /// The results path is not a folder.
-    #[error("{}: not a folder (a results folder of `soma simulate` is expected)", .0.display())]
-    NotAFolder(PathBuf),
-    /// A file the folder must hold is not there.
-    #[error("{}: missing (not a complete results folder of `soma simulate`?)", .0.display())]
-    MissingFile(PathBuf),
-    /// A file cannot be read.
-    #[error("{}: cannot read: {message}", .path.display())]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The system's message.
-        message: String,
-    },
-    /// A CSV file that does not follow the format.
-    #[error("{}, line {line}: {message}", .path.display())]
-    Csv {
-        /// The file.
-        path: PathBuf,
-        /// 1-based line.
-        line: usize,
-        /// What is wrong.
-        message: String,
-    },
-    /// A row whose values are not a posture.
-    #[error("{}, line {line}: {message}", .path.display())]
-    Row {
-        /// The file.
-        path: PathBuf,
-        /// 1-based line.
-        line: usize,
-        /// What is wrong.
-        message: String,
-    },
-    /// A column the model or the request needs is not in the file.
-    #[error("{}: no column '{column}' (model {model})", .path.display())]
-    MissingColumn {
-        /// The file.
-        path: PathBuf,
-        /// The column.
-        column: String,
-        /// The model or quantity it was looked up for.
-        model: String,
-    },
-    /// `summary.json` cannot be read.
-    #[error("{}: {message}", .path.display())]
-    Summary {
-        /// The file.
-        path: PathBuf,
-        /// What is wrong.
-        message: String,
-    },
     /// The motion does not fit the model.
     #[error("{source_name}: {message}")]
     Motion {
@@ -107,6 +55,9 @@ pub enum ViewError {
         /// Why.
         message: String,
     },
+    /// A results folder that cannot be read, or lacks what a plot needs.
+    #[error(transparent)]
+    Results(#[from] ReadError),
     /// A requested time outside the motion.
     #[error("time {time} s is outside the motion ({start} s to {end} s)")]
     TimeOutOfRange {

@@ -1,11 +1,11 @@
-//! Plots of a results folder: chosen quantities against time, as SVG (the simulation's own
-//! plotting code, [`crate::simulate::output`]) with labelled axes and units, legends and
+//! Plots of a results folder: chosen quantities against time, as SVG (the charting of
+//! [`super::chart`], which the folder's own plots use too) with labelled axes and units, legends and
 //! titles. The unit of each column is read from its name's suffix (`_deg`, `_N`, `_Nm`, ...,
 //! see [`unit_of`]).
 
-use super::results::{ResultsFolder, Table};
+use super::chart::{draw_panels, render, time_range, Panel, PANEL_HEIGHT, PLOT_WIDTH};
 use super::ViewError;
-use crate::simulate::output::{draw_panels, render, time_range, Panel, PANEL_HEIGHT, PLOT_WIDTH};
+use crate::results::{ReadError, ResultsFolder, Table, CSV_FILES};
 use plotters::prelude::IntoDrawingArea;
 
 /// A quantity to plot.
@@ -99,7 +99,7 @@ fn stem(column: &str) -> &str {
 fn table<'a>(folder: &'a ResultsFolder, file: &str) -> Result<&'a Table, ViewError> {
     folder
         .table(file)
-        .ok_or_else(|| ViewError::MissingFile(folder.dir.join(file)))
+        .ok_or_else(|| ReadError::MissingFile(folder.dir.join(file)).into())
 }
 
 fn series(t: &Table, time: &[f64], name: &str) -> (String, Vec<(f64, f64)>) {
@@ -111,10 +111,13 @@ fn series(t: &Table, time: &[f64], name: &str) -> (String, Vec<(f64, f64)>) {
 }
 
 fn time_of(t: &Table) -> Result<&[f64], ViewError> {
-    t.column("time_s").ok_or_else(|| ViewError::MissingColumn {
-        path: t.path.clone(),
-        column: "time_s".into(),
-        model: "the time axis".into(),
+    t.column("time_s").ok_or_else(|| {
+        ReadError::MissingColumn {
+            path: t.path.clone(),
+            column: "time_s".into(),
+            model: "the time axis".into(),
+        }
+        .into()
     })
 }
 
@@ -245,11 +248,12 @@ fn quantity_panels(folder: &ResultsFolder, q: Quantity) -> Result<(Vec<Panel>, &
         .filter(|p| !p.series.is_empty())
         .collect();
     if panels.is_empty() {
-        return Err(ViewError::MissingColumn {
+        return Err(ReadError::MissingColumn {
             path: t.path.clone(),
             column: format!("any column of {}", q.name()),
             model: q.name().into(),
-        });
+        }
+        .into());
     }
     Ok((panels, t))
 }
@@ -309,7 +313,7 @@ fn plot_panels(
         (q, Some(cols)) => {
             let files: Vec<&str> = match q {
                 Some(q) => vec![q.file()],
-                None => super::results::CSV_FILES.to_vec(),
+                None => CSV_FILES.to_vec(),
             };
             column_panels(folder, cols, &files)?
         }

@@ -1,16 +1,85 @@
-//! Reading back a results folder of `soma simulate` (see [`crate::simulate::output`]): the
+//! Reading back a results folder of `soma simulate` (see [`crate::results`]): the
 //! model's name, source and content hash from `summary.json` (and the model itself,
 //! [`ResultsFolder::run_model`]), the motion from `trajectory.csv` (root position in m,
 //! Bryant angles of each body relative to its lower body in deg), and the columns of every CSV
 //! file, for plots.
 
-use super::ViewError;
+use super::layout::{coordinate_columns, CSV_FILES};
 use crate::io::read::{read_text, DATA_CAP, TEXT_CAP};
-use crate::kinematics::{coordinate_names, Configuration};
+use crate::kinematics::Configuration;
 use crate::model::file::{content_hash, parse_model, Syntax, BUILTIN_PREFIX};
 use crate::model::Model;
 use crate::motion::Motion;
 use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// Why a results folder cannot be read: the file, the line or column, and the rule.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ReadError {
+    /// The results folder does not exist.
+    #[error("{}: no such results folder", .0.display())]
+    MissingFolder(PathBuf),
+    /// The results path is not a folder.
+    #[error("{}: not a folder (a results folder of `soma simulate` is expected)", .0.display())]
+    NotAFolder(PathBuf),
+    /// A file the folder must hold is not there.
+    #[error("{}: missing (not a complete results folder of `soma simulate`?)", .0.display())]
+    MissingFile(PathBuf),
+    /// A file cannot be read.
+    #[error("{}: cannot read: {message}", .path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The system's message.
+        message: String,
+    },
+    /// A CSV file that does not follow the format.
+    #[error("{}, line {line}: {message}", .path.display())]
+    Csv {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A row whose values are not a posture.
+    #[error("{}, line {line}: {message}", .path.display())]
+    Row {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A column the model or the request needs is not in the file.
+    #[error("{}: no column '{column}' (model {model})", .path.display())]
+    MissingColumn {
+        /// The file.
+        path: PathBuf,
+        /// The column.
+        column: String,
+        /// The model or quantity it was looked up for.
+        model: String,
+    },
+    /// `summary.json` cannot be read.
+    #[error("{}: {message}", .path.display())]
+    Summary {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// The motion does not fit the model.
+    #[error("{source_name}: {message}")]
+    Motion {
+        /// Where the motion came from.
+        source_name: String,
+        /// Why.
+        message: String,
+    },
+}
 
 /// One CSV file of the folder, by columns.
 #[derive(Debug, Clone, PartialEq)]
@@ -53,23 +122,14 @@ pub struct ResultsFolder {
     pub tables: Vec<Table>,
 }
 
-/// The CSV files a results folder may hold.
-pub const CSV_FILES: [&str; 5] = [
-    "trajectory.csv",
-    "joint_moments.csv",
-    "contacts.csv",
-    "energy.csv",
-    "momentum.csv",
-];
-
 /// Read a CSV file of the folder's format: a header of names, then rows of numbers, all of the
 /// header's length.
-pub fn read_table(path: &Path) -> Result<Table, ViewError> {
-    let text = read_text(path, DATA_CAP).map_err(|e| ViewError::Io {
+pub fn read_table(path: &Path) -> Result<Table, ReadError> {
+    let text = read_text(path, DATA_CAP).map_err(|e| ReadError::Io {
         path: path.to_path_buf(),
         message: e.to_string(),
     })?;
-    let bad = |line: usize, message: String| ViewError::Csv {
+    let bad = |line: usize, message: String| ReadError::Csv {
         path: path.to_path_buf(),
         line,
         message,
@@ -118,16 +178,16 @@ pub fn read_table(path: &Path) -> Result<Table, ViewError> {
 
 /// Read a results folder: `summary.json` if present, and every CSV file present;
 /// `trajectory.csv` must be there.
-pub fn read_results(dir: &Path) -> Result<ResultsFolder, ViewError> {
+pub fn read_results(dir: &Path) -> Result<ResultsFolder, ReadError> {
     if !dir.exists() {
-        return Err(ViewError::MissingFolder(dir.to_path_buf()));
+        return Err(ReadError::MissingFolder(dir.to_path_buf()));
     }
     if !dir.is_dir() {
-        return Err(ViewError::NotAFolder(dir.to_path_buf()));
+        return Err(ReadError::NotAFolder(dir.to_path_buf()));
     }
     let trajectory = dir.join(CSV_FILES[0]);
     if !trajectory.is_file() {
-        return Err(ViewError::MissingFile(trajectory));
+        return Err(ReadError::MissingFile(trajectory));
     }
     let mut tables = Vec::new();
     for name in CSV_FILES {
@@ -139,11 +199,11 @@ pub fn read_results(dir: &Path) -> Result<ResultsFolder, ViewError> {
     let (mut model, mut scenario, mut model_source, mut model_hash) = (None, None, None, None);
     let summary = dir.join("summary.json");
     if summary.is_file() {
-        let text = read_text(&summary, TEXT_CAP).map_err(|e| ViewError::Io {
+        let text = read_text(&summary, TEXT_CAP).map_err(|e| ReadError::Io {
             path: summary.clone(),
             message: e.to_string(),
         })?;
-        let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| ViewError::Summary {
+        let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| ReadError::Summary {
             path: summary.clone(),
             message: e.to_string(),
         })?;
@@ -158,7 +218,7 @@ pub fn read_results(dir: &Path) -> Result<ResultsFolder, ViewError> {
         model_source = get("model_source");
         model_hash = get("model_hash");
         if model.is_none() {
-            return Err(ViewError::Summary {
+            return Err(ReadError::Summary {
                 path: summary,
                 message: "no run.model".into(),
             });
@@ -180,9 +240,9 @@ impl ResultsFolder {
     /// Refused, naming the source and both hashes, when the built-in or the file has changed
     /// since the run, when the file cannot be read, and when `summary.json` does not record
     /// the source (a folder without a summary, or of an older soma).
-    pub fn run_model(&self) -> Result<Model, ViewError> {
+    pub fn run_model(&self) -> Result<Model, ReadError> {
         let summary = self.dir.join("summary.json");
-        let refuse = |message: String| ViewError::Summary {
+        let refuse = |message: String| ReadError::Summary {
             path: summary.clone(),
             message,
         };
@@ -235,22 +295,22 @@ impl ResultsFolder {
 
     /// The motion of `trajectory.csv` for `model`: the columns `root.x_m`, `root.y_m`,
     /// `root.z_m` and `<joint>.alpha_deg`, `.beta_deg`, `.gamma_deg` of each body, by name.
-    pub fn motion(&self, model: &Model) -> Result<Motion, ViewError> {
+    pub fn motion(&self, model: &Model) -> Result<Motion, ReadError> {
         let t = self
             .table(CSV_FILES[0])
-            .ok_or_else(|| ViewError::MissingFile(self.dir.join(CSV_FILES[0])))?;
-        let missing = |column: String| ViewError::MissingColumn {
+            .ok_or_else(|| ReadError::MissingFile(self.dir.join(CSV_FILES[0])))?;
+        let missing = |column: String| ReadError::MissingColumn {
             path: t.path.clone(),
             column,
             model: model.name().to_string(),
         };
         let time = t.column("time_s").ok_or_else(|| missing("time_s".into()))?;
         let mut cols = Vec::new();
-        for (i, n) in coordinate_names(model).iter().enumerate() {
-            let (name, scale) = if i < 3 {
-                (format!("{n}_m"), 1.0)
+        for (i, name) in coordinate_columns(model).into_iter().enumerate() {
+            let scale = if i < 3 {
+                1.0
             } else {
-                (format!("{n}_deg"), std::f64::consts::PI / 180.0)
+                std::f64::consts::PI / 180.0
             };
             let c = t.column(&name).ok_or_else(|| missing(name.clone()))?;
             cols.push((c, scale));
@@ -261,7 +321,7 @@ impl ResultsFolder {
             for (j, (c, s)) in cols.iter().enumerate() {
                 q[j] = c[row] * s;
             }
-            let cfg = Configuration::from_coordinates(model, &q).map_err(|e| ViewError::Row {
+            let cfg = Configuration::from_coordinates(model, &q).map_err(|e| ReadError::Row {
                 path: t.path.clone(),
                 line: row + 2,
                 message: e.to_string(),
@@ -277,7 +337,7 @@ impl ResultsFolder {
             time_s: time.to_vec(),
             frames,
         };
-        motion.validate(model).map_err(|e| ViewError::Motion {
+        motion.validate(model).map_err(|e| ReadError::Motion {
             source_name: t.path.display().to_string(),
             message: e.to_string(),
         })?;

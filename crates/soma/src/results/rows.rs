@@ -1,0 +1,221 @@
+//! The streamed files of a results folder: their headers, and one row of each per sample.
+
+use super::error::OutputError;
+use super::format::{push_num, push_time};
+use super::layout::{
+    contacts_header, joint_moments_header, mot_columns, trajectory_header, ENERGY_HEADER,
+    MOMENTUM_HEADER, MOT_BODY,
+};
+use super::stats::relative_drift;
+use crate::io::atomic::Stream;
+use crate::model::{to_opensim, Model};
+use crate::simulate::Sample;
+use nalgebra::Vector3;
+use std::path::Path;
+
+/// Start the streamed file `dir/name`, written to `dir/name.partial` until committed.
+pub(crate) fn open(dir: &Path, name: &str) -> Result<Stream, OutputError> {
+    Ok(Stream::create(
+        dir.join(name),
+        dir.join(format!("{name}.partial")),
+    )?)
+}
+
+/// Write `bytes` to `dir/name` through `dir/name.partial`, synced, then renamed.
+pub(crate) fn write_whole(dir: &Path, name: &str, bytes: &[u8]) -> Result<(), OutputError> {
+    let mut s = open(dir, name)?;
+    s.write(bytes)?;
+    Ok(s.commit()?)
+}
+
+/// The streamed files and the buffers of the row being written.
+pub(crate) struct Rows {
+    pub(crate) trajectory: Stream,
+    pub(crate) mot_body: Stream,
+    pub(crate) joint_moments: Stream,
+    pub(crate) contacts: Stream,
+    pub(crate) energy: Stream,
+    pub(crate) momentum: Stream,
+    /// 3N + 3.
+    n: usize,
+    /// The row being written.
+    line: Vec<u8>,
+    /// The trajectory's Bryant angles (deg) of the sample, each after a ','.
+    angles: Vec<u8>,
+    /// Significant digits of the numbers; None: the default formats.
+    pub(crate) digits: Option<usize>,
+}
+
+impl Rows {
+    /// Start the streamed files in `dir` for `model` (joints `joints`, body order) and write
+    /// their headers, but that of `contacts.csv`, which needs the contacts' names
+    /// ([`Rows::contacts_header`]).
+    pub(crate) fn create(dir: &Path, model: &Model, joints: &[String]) -> Result<Rows, OutputError> {
+        let n = 3 * model.len() + 3;
+        let header = trajectory_header(model, joints);
+        let capacity = header.len().max(64 * n);
+        let mut trajectory = open(dir, "trajectory.csv")?;
+        trajectory.write(header.as_bytes())?;
+        let mut mot_body = open(dir, MOT_BODY)?;
+        mot_body.write(mot_columns(model).as_bytes())?;
+        let mut joint_moments = open(dir, "joint_moments.csv")?;
+        joint_moments.write(joint_moments_header(joints).as_bytes())?;
+        let contacts = open(dir, "contacts.csv")?;
+        let mut energy = open(dir, "energy.csv")?;
+        energy.write(ENERGY_HEADER.as_bytes())?;
+        let mut momentum = open(dir, "momentum.csv")?;
+        momentum.write(MOMENTUM_HEADER.as_bytes())?;
+        Ok(Rows {
+            trajectory,
+            mot_body,
+            joint_moments,
+            contacts,
+            energy,
+            momentum,
+            n,
+            line: Vec::with_capacity(capacity),
+            angles: Vec::with_capacity(16 * n),
+            digits: None,
+        })
+    }
+
+    /// Write the header of `contacts.csv` for the contacts named `names`.
+    pub(crate) fn contacts_header(&mut self, names: &[String]) -> Result<(), OutputError> {
+        Ok(self.contacts.write(contacts_header(names).as_bytes())?)
+    }
+
+    /// Write the sample's row of every streamed file; `e0` is the run's initial total energy.
+    pub(crate) fn write(&mut self, s: &Sample, e0: Option<f64>) -> Result<(), OutputError> {
+        // The angles (deg) appear in both trajectory files: formatted once.
+        self.angles.clear();
+        for &v in &s.q[3..] {
+            push_num(&mut self.angles, b',', v.to_degrees(), self.digits);
+        }
+        self.trajectory(s)?;
+        self.mot(s)?;
+        self.joint_moments(s)?;
+        self.contacts(s)?;
+        self.energy(s, e0)?;
+        self.momentum(s)
+    }
+
+    fn trajectory(&mut self, s: &Sample) -> Result<(), OutputError> {
+        let d = self.digits;
+        let line = &mut self.line;
+        start(line, s.t, d);
+        for &v in &s.q[..3] {
+            push_num(line, b',', v, d);
+        }
+        line.extend_from_slice(&self.angles);
+        for &v in s.y {
+            push_num(line, b',', v, d);
+        }
+        line.push(b'\n');
+        Ok(self.trajectory.write(line)?)
+    }
+
+    /// trajectory.mot: root position mapped to OpenSim's axes (see `to_opensim`).
+    fn mot(&mut self, s: &Sample) -> Result<(), OutputError> {
+        let d = self.digits;
+        let line = &mut self.line;
+        start(line, s.t, d);
+        let r = to_opensim(Vector3::new(s.q[0], s.q[1], s.q[2]));
+        for v in r.iter() {
+            push_num(line, b'\t', *v, d);
+        }
+        let start = line.len();
+        line.extend_from_slice(&self.angles);
+        // Numbers have no ',': only the separators change (branch-free: vectorised).
+        for c in &mut line[start..] {
+            *c = if *c == b',' { b'\t' } else { *c };
+        }
+        line.push(b'\n');
+        Ok(self.mot_body.write(line)?)
+    }
+
+    fn joint_moments(&mut self, s: &Sample) -> Result<(), OutputError> {
+        let (d, n) = (self.digits, self.n);
+        let line = &mut self.line;
+        start(line, s.t, d);
+        for &v in s.joint_moments {
+            push_num(line, b',', v, d);
+        }
+        if s.driver_moments.is_empty() {
+            for _ in 0..n {
+                push_num(line, b',', 0.0, d);
+            }
+        } else {
+            for &v in s.driver_moments {
+                push_num(line, b',', v, d);
+            }
+        }
+        line.push(b'\n');
+        Ok(self.joint_moments.write(line)?)
+    }
+
+    fn contacts(&mut self, s: &Sample) -> Result<(), OutputError> {
+        let d = self.digits;
+        let line = &mut self.line;
+        start(line, s.t, d);
+        let mut total = Vector3::zeros();
+        for c in s.contacts {
+            for v in c.force.iter().chain(c.point.iter()) {
+                push_num(line, b',', *v, d);
+            }
+            push_num(line, b',', c.depth, d);
+            total += c.force;
+        }
+        for v in total.iter() {
+            push_num(line, b',', *v, d);
+        }
+        line.push(b'\n');
+        Ok(self.contacts.write(line)?)
+    }
+
+    fn energy(&mut self, s: &Sample, e0: Option<f64>) -> Result<(), OutputError> {
+        let d = self.digits;
+        let e = s.energy;
+        let drift = relative_drift(e0, e.total);
+        let line = &mut self.line;
+        start(line, s.t, d);
+        for v in [
+            e.kinetic,
+            e.potential,
+            e.elastic,
+            e.total,
+            drift,
+            e.contact,
+            e.limit,
+            e.dissipated,
+            e.balance,
+        ] {
+            push_num(line, b',', v, d);
+        }
+        line.push(b'\n');
+        Ok(self.energy.write(line)?)
+    }
+
+    fn momentum(&mut self, s: &Sample) -> Result<(), OutputError> {
+        let d = self.digits;
+        let line = &mut self.line;
+        start(line, s.t, d);
+        let h = s.angular_momentum;
+        for v in s
+            .mass_center
+            .iter()
+            .chain(s.linear_momentum.iter())
+            .chain(h.iter())
+        {
+            push_num(line, b',', *v, d);
+        }
+        push_num(line, b',', h.norm(), d);
+        line.push(b'\n');
+        Ok(self.momentum.write(line)?)
+    }
+}
+
+/// Start a row at time `t`.
+fn start(line: &mut Vec<u8>, t: f64, digits: Option<usize>) {
+    line.clear();
+    push_time(line, t, digits);
+}
