@@ -1,14 +1,13 @@
-//! Simulations of gross human motion: scenarios, integrators, drivers, contact, results.
+//! Simulations of gross human motion: scenarios, integrators, drivers, contact (the results
+//! folder is [`crate::results`]).
 
 pub mod contact;
 pub mod functions;
 mod integrator;
-pub mod output;
 pub mod record;
 pub mod run;
 mod sampler;
 pub mod scenario;
-mod sci;
 mod stepper;
 pub mod system;
 pub mod work;
