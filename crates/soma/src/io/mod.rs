@@ -4,11 +4,14 @@
 //!   (docs/export.md).
 //! - [`read`]: reading a user's file (regular files only, with a size cap) and the rule that
 //!   resolves a built-in or file name (`builtin:NAME`).
+//! - [`located`]: the one located-error type ([`located::Located`]: file, line, column, key)
+//!   and the TOML/JSON source map that finds the line of a key path.
 //! - [`import`]: motions from OpenSim `.mot`/`.sto`, BVH and C3D markers
 //!   (docs/motion-import.md).
 
 pub mod export;
 pub mod import;
+pub mod located;
 pub mod read;
 
 use std::borrow::Cow;
