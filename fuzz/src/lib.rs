@@ -12,7 +12,6 @@
 //! the replay test checks that these agree.
 
 use soma::anthropometry;
-use soma::anthropometry::geometric::measurements::{parse_measurements, MeasurementSyntax};
 use soma::anthropometry::geometric::yeadon::yeadon_model;
 use soma::io::import::bvh::{parse_bvh, Bvh};
 use soma::io::import::c3d::parse_c3d;
@@ -21,6 +20,7 @@ use soma::io::import::skeleton::SkeletonMapping;
 use soma::io::import::storage::{parse_storage, Storage};
 use soma::io::import::trc::parse_trc_bytes;
 use soma::io::import::{parse_motion, ImportOptions, MotionFormat};
+use soma::io::measurements::{parse_measurements, MeasurementSyntax};
 use soma::model::file::{parse_model, Syntax};
 use soma::model::Model;
 use soma::pose::parse_pose;

@@ -28,9 +28,9 @@
 #![allow(non_snake_case)]
 
 use crate::dynamics::{ExternalLoad, LoadFrame};
+use crate::io::located::{column_of as col_of, line_of, SourceMap};
 use crate::kinematics::{coordinate_names, Configuration};
 use crate::model::file::Syntax;
-use crate::model::file::{col_of, line_of, LineIndex};
 use crate::model::Model;
 use crate::units::{self, UnitError};
 use nalgebra::Vector3;
@@ -333,7 +333,7 @@ fn toml_lines(text: &str) -> Lines {
         joint_moments: SpanMap,
     }
     let mut lines = Lines::default();
-    let index = LineIndex::new(text);
+    let index = SourceMap::lines(text);
     if let Ok(top) = toml::from_str::<SpanMap>(text) {
         lines.top = top
             .iter()
@@ -377,7 +377,7 @@ fn json_key(text: &str, key: &str, from: usize) -> Option<usize> {
 /// JSON has no spans in serde: find the keys in the text (exact spelling, no escapes).
 fn json_lines(text: &str, raw: &RawPose) -> Lines {
     let mut lines = Lines::default();
-    let index = LineIndex::new(text);
+    let index = SourceMap::lines(text);
     for k in [
         "format",
         "units",

@@ -5,7 +5,7 @@
 
 use crate::io::read::{resolve_source, ReadError, Source};
 use crate::model::file::{
-    parse_model, read_model, FileErrorDetail, FileErrorKind, ModelFileError, ModelSource, Syntax,
+    parse_model, read_model, FileErrorKind, ModelFileError, ModelSource, Syntax,
 };
 use crate::model::Model;
 use std::path::Path;
@@ -87,18 +87,11 @@ pub fn load_named_with_source(
             .join(", ")
     };
     let not_builtin = |file_checked: bool| {
-        ModelFileError::from(FileErrorDetail {
-            file: Some(arg.to_string()),
-            line: None,
-            column: None,
-            body: None,
-            name: None,
-            field: None,
-            kind: FileErrorKind::NotBuiltin {
-                file_checked,
-                builtins: names(),
-            },
+        ModelFileError::new(FileErrorKind::NotBuiltin {
+            file_checked,
+            builtins: names(),
         })
+        .in_file(Some(arg))
     };
     match resolve_source(arg, dir, |n| builtin(n).is_some()) {
         Source::Builtin(name) => match builtin(name) {

@@ -287,9 +287,7 @@ impl Node {
     fn collect(&self, prefix: &mut String, keys: &mut HashMap<String, Vec<usize>>) {
         let len = prefix.len();
         let mut visit = |prefix: &mut String, v: &toml::Spanned<Node>| {
-            keys.entry(prefix.clone())
-                .or_default()
-                .push(v.span().start);
+            keys.entry(prefix.clone()).or_default().push(v.span().start);
             v.get_ref().collect(prefix, keys);
             prefix.truncate(len);
         };
@@ -497,6 +495,9 @@ mod tests {
         let e = Located::from(Bad).at_line(Some(7));
         assert_eq!(e.to_string(), "line 7: bad");
         assert_eq!(e.kind, Bad);
-        assert_eq!(std::mem::size_of::<Located<Bad>>(), std::mem::size_of::<usize>());
+        assert_eq!(
+            std::mem::size_of::<Located<Bad>>(),
+            std::mem::size_of::<usize>()
+        );
     }
 }

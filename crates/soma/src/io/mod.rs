@@ -6,12 +6,14 @@
 //!   resolves a built-in or file name (`builtin:NAME`).
 //! - [`located`]: the one located-error type ([`located::Located`]: file, line, column, key)
 //!   and the TOML/JSON source map that finds the line of a key path.
+//! - [`measurements`]: the measurement file (Yeadon's 95 measurements; docs/measurements.md).
 //! - [`import`]: motions from OpenSim `.mot`/`.sto`, BVH and C3D markers
 //!   (docs/motion-import.md).
 
 pub mod export;
 pub mod import;
 pub mod located;
+pub mod measurements;
 pub mod read;
 
 use std::borrow::Cow;

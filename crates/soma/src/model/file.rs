@@ -7,6 +7,7 @@
 
 use super::{Body, BuildError, Erratum, Model, ModelInfo, ModelRule, Provenance};
 use crate::inertia::{Inertia, Tolerance};
+use crate::io::located::{column_of, line_of, Located, Place, SourceMap};
 use crate::io::read::{read_text, ReadError, TEXT_CAP};
 use crate::units::{self, UnitError};
 use nalgebra::Vector3;
@@ -47,102 +48,12 @@ pub enum FileErrorKind {
     Format(String),
 }
 
-/// A model file that cannot be loaded: the file, the line (where the parser knows it), the body
-/// and the rule. The details are boxed (an error is rare; a `Result` stays small); read them
-/// through `Deref`: `err.line`, `err.body`, `err.kind`.
-#[derive(Debug, Clone, PartialEq, Error)]
-#[error("{}{}", self.0.location(), self.0.kind)]
-pub struct ModelFileError(pub Box<FileErrorDetail>);
+/// A model file that cannot be loaded: the file, the line (where the parser knows it), the body,
+/// the field (`key`) and the rule (`kind`). The details are boxed; read them through `Deref`:
+/// `err.line`, `err.body`, `err.key`, `err.kind`.
+pub type ModelFileError = Located<FileErrorKind>;
 
-impl std::ops::Deref for ModelFileError {
-    type Target = FileErrorDetail;
-    fn deref(&self) -> &FileErrorDetail {
-        &self.0
-    }
-}
-
-impl From<FileErrorDetail> for ModelFileError {
-    fn from(d: FileErrorDetail) -> ModelFileError {
-        ModelFileError(Box::new(d))
-    }
-}
-
-/// Where and why a model file failed.
-#[derive(Debug, Clone, PartialEq)]
-pub struct FileErrorDetail {
-    /// The file name, as given.
-    pub file: Option<String>,
-    /// 1-based line, where known.
-    pub line: Option<usize>,
-    /// 1-based column, where known.
-    pub column: Option<usize>,
-    /// The body concerned.
-    pub body: Option<usize>,
-    /// Its name.
-    pub name: Option<String>,
-    /// The field concerned.
-    pub field: Option<String>,
-    /// The rule.
-    pub kind: FileErrorKind,
-}
-
-impl FileErrorDetail {
-    fn location(&self) -> String {
-        let mut s = String::new();
-        if let Some(f) = &self.file {
-            s.push_str(f);
-            if let Some(l) = self.line {
-                s.push_str(&format!(":{l}"));
-                if let Some(c) = self.column {
-                    s.push_str(&format!(":{c}"));
-                }
-            }
-            s.push_str(": ");
-        } else if let Some(l) = self.line {
-            s.push_str(&format!("line {l}: "));
-        }
-        match (self.body, &self.name) {
-            (Some(b), Some(n)) => s.push_str(&format!("body {b} ({n}): ")),
-            (Some(b), None) => s.push_str(&format!("body {b}: ")),
-            _ => {}
-        }
-        if let Some(f) = &self.field {
-            s.push_str(&format!("{f}: "));
-        }
-        s
-    }
-
-    fn new(kind: FileErrorKind) -> FileErrorDetail {
-        FileErrorDetail {
-            file: None,
-            line: None,
-            column: None,
-            body: None,
-            name: None,
-            field: None,
-            kind,
-        }
-    }
-}
-
-/// The syntax of a model file.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Syntax {
-    /// TOML (the default).
-    Toml,
-    /// JSON.
-    Json,
-}
-
-impl Syntax {
-    /// From a file name: `.json` is JSON, anything else TOML.
-    pub fn from_path(path: &Path) -> Syntax {
-        match path.extension().and_then(|e| e.to_str()) {
-            Some(e) if e.eq_ignore_ascii_case("json") => Syntax::Json,
-            _ => Syntax::Toml,
-        }
-    }
-}
+pub use crate::io::located::Syntax;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -277,100 +188,6 @@ struct RawErratum {
     reason: String,
 }
 
-/// Where in the text each body table and each of its fields starts (TOML only).
-#[derive(Default)]
-struct Lines {
-    /// Per body index: (line of the table, field -> line).
-    bodies: Vec<(usize, BTreeMap<String, usize>)>,
-    /// [units] key -> line.
-    units: BTreeMap<String, usize>,
-    /// The line of `tolerance.inertia_rounding`.
-    tolerance: Option<usize>,
-}
-
-/// The 1-based line of a byte offset in a text (shared by the file readers).
-pub(crate) fn line_of(text: &str, offset: usize) -> usize {
-    text[..offset.min(text.len())]
-        .bytes()
-        .filter(|&b| b == b'\n')
-        .count()
-        + 1
-}
-
-/// The line starts of a text, for many [`line_of`] lookups in one pass: each lookup is a
-/// binary search, so locating every key of a large file stays linear-logarithmic (a scan from
-/// the start per key is quadratic).
-pub(crate) struct LineIndex {
-    /// Byte offsets of the newlines, ascending.
-    newlines: Vec<usize>,
-    len: usize,
-}
-
-impl LineIndex {
-    pub(crate) fn new(text: &str) -> LineIndex {
-        LineIndex {
-            newlines: text
-                .bytes()
-                .enumerate()
-                .filter(|(_, b)| *b == b'\n')
-                .map(|(i, _)| i)
-                .collect(),
-            len: text.len(),
-        }
-    }
-
-    /// The 1-based line of a byte offset (as [`line_of`]).
-    pub(crate) fn line(&self, offset: usize) -> usize {
-        let o = offset.min(self.len);
-        self.newlines.partition_point(|&n| n < o) + 1
-    }
-}
-
-/// The 1-based column of a byte offset in a text.
-pub(crate) fn col_of(text: &str, offset: usize) -> usize {
-    let o = offset.min(text.len());
-    o - text[..o].rfind('\n').map(|i| i + 1).unwrap_or(0) + 1
-}
-
-fn toml_lines(text: &str) -> Lines {
-    #[derive(Deserialize)]
-    struct Probe {
-        #[serde(default)]
-        body: Vec<toml::Spanned<BTreeMap<String, toml::Spanned<serde::de::IgnoredAny>>>>,
-        #[serde(default)]
-        units: BTreeMap<String, toml::Spanned<serde::de::IgnoredAny>>,
-        #[serde(default)]
-        tolerance: BTreeMap<String, toml::Spanned<serde::de::IgnoredAny>>,
-    }
-    let Ok(p) = toml::from_str::<Probe>(text) else {
-        return Lines::default();
-    };
-    let index = LineIndex::new(text);
-    Lines {
-        tolerance: p
-            .tolerance
-            .get("inertia_rounding")
-            .map(|v| index.line(v.span().start)),
-        units: p
-            .units
-            .iter()
-            .map(|(k, v)| (k.clone(), index.line(v.span().start)))
-            .collect(),
-        bodies: p
-            .body
-            .iter()
-            .map(|b| {
-                let fields = b
-                    .get_ref()
-                    .iter()
-                    .map(|(k, v)| (k.clone(), index.line(v.span().start)))
-                    .collect();
-                (index.line(b.span().start), fields)
-            })
-            .collect(),
-    }
-}
-
 /// The [[body]] table (1-based, in file order) that the byte offset falls in, if any: the
 /// number of `[[body]]` headers before it, provided no other table header came after the last.
 fn body_at(text: &str, offset: usize) -> Option<usize> {
@@ -395,48 +212,25 @@ fn body_at(text: &str, offset: usize) -> Option<usize> {
     inside.then_some(count)
 }
 
-/// JSON has no spans in serde: find `"number": k` in the text for the body's line.
-fn json_lines(text: &str, count: usize) -> Lines {
-    let mut bodies = Vec::new();
-    let mut from = 0;
-    let index = LineIndex::new(text);
-    for _ in 0..count {
-        let Some(i) = text[from..].find("\"number\"") else {
-            break;
-        };
-        let at = from + i;
-        bodies.push((index.line(at), BTreeMap::new()));
-        from = at + 8;
-    }
-    Lines {
-        bodies,
-        units: BTreeMap::new(),
-        tolerance: None,
-    }
-}
-
 /// Parse a model file's text. `file` names the file in error messages.
 pub fn parse_model(
     text: &str,
     syntax: Syntax,
     file: Option<&str>,
 ) -> Result<Model, ModelFileError> {
-    let with_file = |mut e: FileErrorDetail| {
-        e.file = file.map(str::to_string);
-        ModelFileError::from(e)
-    };
+    let with_file = |e: ModelFileError| e.in_file(file);
     let raw: RawModel = match syntax {
         Syntax::Toml => toml::from_str(text).map_err(|e| {
-            let mut err = FileErrorDetail::new(FileErrorKind::Syntax(e.message().to_string()));
+            let mut err = ModelFileError::new(FileErrorKind::Syntax(e.message().to_string()));
             if let Some(span) = e.span() {
                 err.line = Some(line_of(text, span.start));
-                err.column = Some(col_of(text, span.start));
+                err.column = Some(column_of(text, span.start));
                 err.body = body_at(text, span.start);
             }
             with_file(err)
         })?,
         Syntax::Json => serde_json::from_str(text).map_err(|e| {
-            let mut err = FileErrorDetail::new(FileErrorKind::Syntax(e.to_string()));
+            let mut err = ModelFileError::new(FileErrorKind::Syntax(e.to_string()));
             if e.line() > 0 {
                 err.line = Some(e.line());
                 err.column = Some(e.column());
@@ -447,27 +241,48 @@ pub fn parse_model(
     let lines = LazyLines {
         text,
         syntax,
-        bodies: raw.body.len(),
         cell: std::cell::OnceCell::new(),
     };
-    build(raw, &lines).map_err(|e| with_file(*e.0))
+    build(raw, &lines).map_err(with_file)
 }
 
-/// The [`Lines`] of a text, found only when an error needs them (a second pass over the
+/// The [`SourceMap`] of a text, made only when an error needs it (a second pass over the
 /// text, which would cost as much as the parse itself on every valid file).
 struct LazyLines<'a> {
     text: &'a str,
     syntax: Syntax,
-    bodies: usize,
-    cell: std::cell::OnceCell<Lines>,
+    cell: std::cell::OnceCell<SourceMap>,
 }
 
 impl LazyLines<'_> {
-    fn get(&self) -> &Lines {
-        self.cell.get_or_init(|| match self.syntax {
-            Syntax::Toml => toml_lines(self.text),
-            Syntax::Json => json_lines(self.text, self.bodies),
-        })
+    fn map(&self) -> &SourceMap {
+        self.cell
+            .get_or_init(|| SourceMap::new(self.text, self.syntax))
+    }
+
+    /// The line of a key path, TOML only (the JSON reader has always named the body's line
+    /// only: its messages stay as they were).
+    fn key(&self, path: &str) -> Option<usize> {
+        match self.syntax {
+            Syntax::Toml => self.map().key_line(path),
+            Syntax::Json => None,
+        }
+    }
+
+    /// The line of body `index` (0-based, in file order): its table (TOML) or its `"number"`
+    /// key (JSON).
+    fn body(&self, index: usize) -> Option<usize> {
+        match self.syntax {
+            Syntax::Toml => self.map().key_line(&format!("body[{index}]")),
+            Syntax::Json => self.map().key_line(&format!("body[{index}].number")),
+        }
+    }
+
+    /// The line of field `field` of body `index`, else the body's line.
+    fn body_field(&self, index: usize, field: Option<&str>) -> Option<usize> {
+        field
+            .and_then(|f| self.key(&format!("body[{index}].{f}")))
+            .or_else(|| self.body(index))
     }
 }
 
@@ -480,12 +295,8 @@ pub fn load_model(path: &Path) -> Result<Model, ModelFileError> {
 /// bytes the model was built from (for [`content_hash`]).
 pub fn read_model(path: &Path) -> Result<(Model, String), ModelFileError> {
     let name = path.display().to_string();
-    let text = read_text(path, TEXT_CAP).map_err(|e| {
-        ModelFileError::from(FileErrorDetail {
-            file: Some(name.clone()),
-            ..FileErrorDetail::new(FileErrorKind::Io(e))
-        })
-    })?;
+    let text = read_text(path, TEXT_CAP)
+        .map_err(|e| ModelFileError::new(FileErrorKind::Io(e)).in_file(Some(&name)))?;
     let model = parse_model(&text, Syntax::from_path(path), Some(&name))?;
     Ok((model, text))
 }
@@ -536,28 +347,25 @@ impl ModelSource {
 /// [`crate::io::read`]).
 pub use crate::io::read::BUILTIN_PREFIX;
 
-fn unit_error(e: UnitError, line: Option<usize>) -> FileErrorDetail {
-    FileErrorDetail {
-        line,
-        field: Some(format!("units.{}", e.kind)),
-        ..FileErrorDetail::new(FileErrorKind::Unit(e))
-    }
+fn unit_error(e: UnitError, lines: &LazyLines, key: &str) -> ModelFileError {
+    let field = format!("units.{}", e.kind);
+    ModelFileError::new(FileErrorKind::Unit(e))
+        .at_line(lines.key(&format!("units.{key}")))
+        .at_key(Some(&field))
 }
 
 fn build(raw: RawModel, lines: &LazyLines) -> Result<Model, ModelFileError> {
     if let Some(f) = &raw.format {
         if f != FORMAT_TAG {
-            return Err(FileErrorDetail::new(FileErrorKind::Format(f.clone())).into());
+            return Err(ModelFileError::new(FileErrorKind::Format(f.clone())));
         }
     }
-    let uline = |k: &str| lines.get().units.get(k).copied();
     let lf = units::length_factor(raw.units.length.as_deref().unwrap_or("m"))
-        .map_err(|e| ModelFileError::from(unit_error(e, uline("length"))))?;
+        .map_err(|e| unit_error(e, lines, "length"))?;
     let mf = units::mass_factor(raw.units.mass.as_deref().unwrap_or("kg"))
-        .map_err(|e| ModelFileError::from(unit_error(e, uline("mass"))))?;
+        .map_err(|e| unit_error(e, lines, "mass"))?;
     let inf = match &raw.units.inertia {
-        Some(s) => units::inertia_factor(s)
-            .map_err(|e| ModelFileError::from(unit_error(e, uline("inertia"))))?,
+        Some(s) => units::inertia_factor(s).map_err(|e| unit_error(e, lines, "inertia"))?,
         None => mf * lf * lf,
     };
     let tolerance = match raw.tolerance.inertia_rounding {
@@ -565,14 +373,12 @@ fn build(raw: RawModel, lines: &LazyLines) -> Result<Model, ModelFileError> {
         Some(h) => {
             let si = h * inf;
             if !(si.is_finite() && (0.0..=MAX_INERTIA_ROUNDING).contains(&si)) {
-                return Err(FileErrorDetail {
-                    line: lines.get().tolerance,
-                    field: Some("tolerance.inertia_rounding".into()),
-                    ..FileErrorDetail::new(FileErrorKind::Syntax(format!(
-                        "{h} (= {si:e} kg m^2) is not a rounding: it must be a finite number from 0 to {MAX_INERTIA_ROUNDING:e} kg m^2 (a larger one would turn the inertia rules off)"
-                    )))
-                }
-                .into());
+                const KEY: &str = "tolerance.inertia_rounding";
+                return Err(ModelFileError::new(FileErrorKind::Syntax(format!(
+                    "{h} (= {si:e} kg m^2) is not a rounding: it must be a finite number from 0 to {MAX_INERTIA_ROUNDING:e} kg m^2 (a larger one would turn the inertia rules off)"
+                )))
+                .at_line(lines.key(KEY))
+                .at_key(Some(KEY)));
             }
             Some(Tolerance::printed(si))
         }
@@ -585,16 +391,12 @@ fn build(raw: RawModel, lines: &LazyLines) -> Result<Model, ModelFileError> {
                 Inertia::from_matrix(nalgebra::Matrix3::from_fn(|r, c| m[r][c]))
             }
             RawInertia::Elements(e) => elements(&e).map_err(|msg| {
-                ModelFileError::from(FileErrorDetail {
-                    line: lines
-                        .get()
-                        .bodies
-                        .get(index)
-                        .map(|(l, f)| f.get("inertia").copied().unwrap_or(*l)),
+                ModelFileError::from(Place {
+                    line: lines.body_field(index, Some("inertia")),
                     body: Some(rb.number),
                     name: Some(rb.name.clone()),
-                    field: Some("inertia".into()),
-                    ..FileErrorDetail::new(FileErrorKind::Syntax(msg))
+                    key: Some("inertia".into()),
+                    ..Place::new(FileErrorKind::Syntax(msg))
                 })
             })?,
         };
@@ -638,10 +440,9 @@ fn build(raw: RawModel, lines: &LazyLines) -> Result<Model, ModelFileError> {
             "free" => super::RootJoint::Free,
             "pinned" => super::RootJoint::Pinned,
             other => {
-                return Err(FileErrorDetail::new(FileErrorKind::Syntax(format!(
+                return Err(ModelFileError::new(FileErrorKind::Syntax(format!(
                     "root = '{other}': expected \"free\" (six degrees of freedom) or \"pinned\" (O1 fixed in R)"
-                )))
-                .into())
+                ))))
             }
         },
         landmarks: raw
@@ -659,15 +460,12 @@ fn build(raw: RawModel, lines: &LazyLines) -> Result<Model, ModelFileError> {
     let numbers: Vec<usize> = bodies.iter().map(|b| b.number).collect();
     Model::new(info, bodies).map_err(|e: BuildError| {
         let idx = e.body.and_then(|k| numbers.iter().position(|&n| n == k));
-        let line = idx
-            .and_then(|i| lines.get().bodies.get(i))
-            .map(|(l, fields)| e.field.and_then(|f| fields.get(f).copied()).unwrap_or(*l));
-        ModelFileError::from(FileErrorDetail {
-            line,
+        ModelFileError::from(Place {
+            line: idx.and_then(|i| lines.body_field(i, e.field)),
             body: e.body,
             name: e.name,
-            field: e.field.map(str::to_string),
-            ..FileErrorDetail::new(FileErrorKind::Rule(e.rule))
+            key: e.field.map(str::to_string),
+            ..Place::new(FileErrorKind::Rule(e.rule))
         })
     })
 }
@@ -869,7 +667,7 @@ inertia = { xx = 0.2, yy = 0.2, zz = 0.01, xy = 0.001 }
             matches!(e.kind, FileErrorKind::Rule(ModelRule::Inertia(_))),
             "{e}"
         );
-        assert_eq!(e.field.as_deref(), Some("inertia"));
+        assert_eq!(e.key.as_deref(), Some("inertia"));
     }
 
     #[test]
@@ -919,7 +717,7 @@ inertia = { xx = 0.2, yy = 0.2, zz = 0.01, xy = 0.001 }
             );
             let e = err(&text);
             assert_eq!(
-                e.field.as_deref(),
+                e.key.as_deref(),
                 Some("tolerance.inertia_rounding"),
                 "{h}: {e}"
             );
@@ -944,7 +742,7 @@ inertia = { xx = 0.2, yy = 0.2, zz = 0.01, xy = 0.001 }
                 matches!(e.kind, FileErrorKind::Rule(ModelRule::BadName { .. })),
                 "{e}"
             );
-            assert_eq!(e.field.as_deref(), Some("joint"));
+            assert_eq!(e.key.as_deref(), Some("joint"));
             assert!(e.to_string().contains("is reserved"), "{e}");
         }
         let e = err(&GOOD.replace("name = \"leg\"", "name = \"root\""));

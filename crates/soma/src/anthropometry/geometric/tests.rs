@@ -4,6 +4,7 @@
 use super::measurements::*;
 use super::yeadon::*;
 use crate::inertia::MassProperties;
+use crate::io::measurements::{parse_measurements, MeasurementSyntax};
 use crate::model::file::{parse_model, to_toml, Syntax};
 use crate::whole_body::WholeBody;
 use approx::assert_relative_eq;
@@ -219,7 +220,7 @@ fn impossible_measurements_are_errors_naming_line_and_measurement() {
     for (from, to, name) in cases {
         let text = EXAMPLE.replace(from, to);
         let e = err(&text);
-        assert_eq!(e.measurement.as_deref(), Some(name), "{e}");
+        assert_eq!(e.key.as_deref(), Some(name), "{e}");
         assert_eq!(e.line, Some(line_of_key(&text, name)), "{e}");
         assert!(
             e.to_string()
@@ -228,7 +229,7 @@ fn impossible_measurements_are_errors_naming_line_and_measurement() {
         );
         assert!(
             matches!(
-                e.rule,
+                e.kind,
                 MeasurementRule::Order { .. }
                     | MeasurementRule::Stadium(
                         PerimeterTooSmall { .. }
@@ -242,8 +243,8 @@ fn impossible_measurements_are_errors_naming_line_and_measurement() {
     // Negative, zero and NaN values are caught by the reader.
     for bad in ["-6.0", "0", "nan", "inf"] {
         let e = err(&EXAMPLE.replace("Ls1L = 6.0", &format!("Ls1L = {bad}")));
-        assert!(matches!(e.rule, MeasurementRule::NotPositive { .. }), "{e}");
-        assert_eq!(e.measurement.as_deref(), Some("Ls1L"));
+        assert!(matches!(e.kind, MeasurementRule::NotPositive { .. }), "{e}");
+        assert_eq!(e.key.as_deref(), Some("Ls1L"));
     }
 }
 

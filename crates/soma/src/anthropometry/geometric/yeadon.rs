@@ -32,9 +32,7 @@
 //! thigh a circle of radius √(r w)/2 from the Ls0 stadium's r and w, and the acromion stadium
 //! Ls5 of radius 0.57 r(Ls4) and the width of Ls4.
 
-use super::measurements::{
-    MeasurementError, MeasurementErrorDetail, MeasurementRule, Measurements,
-};
+use super::measurements::{MeasurementError, MeasurementRule, Measurements};
 use super::solids::{semi_ellipsoid, stadium_solid, SolidError, SolidProperties, Stadium};
 use crate::anthropometry::scaling::HEAD_TOP;
 use crate::inertia::{Inertia, MassProperties};
@@ -654,7 +652,7 @@ fn assemble(
             .map(|s| s.label)
             .collect();
         let whole = MassProperties::combine(&parts)
-            .map_err(|e| model_error(m, format!("body {k}: {e}")))?;
+            .map_err(|source| model_error(m, MeasurementRule::Combine { body: k, source }))?;
         bodies.push(Body {
             number: k,
             name: t.name.clone(),
@@ -744,7 +742,7 @@ fn assemble(
         landmarks,
         root: Default::default(),
     };
-    let model = Model::new(info, bodies).map_err(|e| model_error(m, e.to_string()))?;
+    let model = Model::new(info, bodies).map_err(|e| model_error(m, MeasurementRule::Model(e)))?;
     Ok(YeadonModel {
         model,
         solids,
@@ -752,12 +750,6 @@ fn assemble(
     })
 }
 
-fn model_error(m: &Measurements, problem: String) -> MeasurementError {
-    MeasurementError(Box::new(MeasurementErrorDetail {
-        file: m.file.clone(),
-        line: None,
-        column: None,
-        measurement: None,
-        rule: MeasurementRule::Model(problem),
-    }))
+fn model_error(m: &Measurements, rule: MeasurementRule) -> MeasurementError {
+    MeasurementError::new(rule).in_file(m.file.as_deref())
 }

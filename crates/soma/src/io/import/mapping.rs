@@ -23,8 +23,8 @@
 
 use super::storage::Storage;
 use super::ImportError;
+use crate::io::located::line_of;
 use crate::kinematics::Configuration;
-use crate::model::file::line_of;
 use crate::model::Model;
 use crate::motion::Motion;
 use crate::rotation::Axis;

@@ -129,7 +129,7 @@ pub(crate) fn utf8_text(bytes: Vec<u8>, shown: &str) -> Result<String, ImportErr
         let text = String::from_utf8_lossy(&e.as_bytes()[..at]).into_owned();
         ImportError::at(
             shown,
-            crate::model::file::line_of(&text, at),
+            crate::io::located::line_of(&text, at),
             "not UTF-8 text",
         )
     })

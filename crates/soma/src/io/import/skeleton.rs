@@ -28,8 +28,8 @@
 use super::bvh::{Bvh, BvhAxes};
 use super::mapping::toml_error;
 use super::ImportError;
+use crate::io::located::line_of;
 use crate::kinematics::Configuration;
-use crate::model::file::line_of;
 use crate::model::Model;
 use crate::motion::Motion;
 use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
