@@ -21,7 +21,7 @@ use soma::io::import::storage::{parse_storage, Storage};
 use soma::io::import::trc::parse_trc_bytes;
 use soma::io::import::{parse_motion, ImportOptions, MotionFormat};
 use soma::io::measurements::{parse_measurements, MeasurementSyntax};
-use soma::model::file::{parse_model, Syntax};
+use soma::io::model_file::{parse_model, Syntax};
 use soma::model::Model;
 use soma::pose::parse_pose;
 use soma::simulate::parse_scenario;
@@ -117,7 +117,6 @@ fn default_model() -> &'static Model {
     static MODEL: OnceLock<Model> = OnceLock::new();
     MODEL.get_or_init(|| {
         anthropometry::load_builtin(anthropometry::DEFAULT_MODEL)
-            .expect("the default model is built in")
             .expect("the built-in default model is valid")
     })
 }

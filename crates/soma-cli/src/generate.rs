@@ -82,7 +82,7 @@ pub fn run_measurements(
         m.mass = Some(kg);
     }
     let y = yeadon_model(&m)?;
-    let text = soma::model::file::to_toml(&y.model);
+    let text = soma::io::model_file::to_toml(&y.model);
     let Some(path) = output else {
         return Ok(text);
     };

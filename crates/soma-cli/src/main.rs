@@ -11,7 +11,7 @@ mod simulate;
 mod view;
 
 use clap::{Parser, Subcommand, ValueEnum};
-use soma::anthropometry::{self, DEFAULT_MODEL};
+use soma::anthropometry::DEFAULT_MODEL;
 use soma::model::Model;
 use soma::pose::load_pose;
 use soma::units::UnitSystem;
@@ -348,10 +348,10 @@ impl<E: std::fmt::Display> From<E> for CliError {
     }
 }
 
-/// Load a model by the library's one rule (`soma::anthropometry::load_named`): `builtin:NAME`,
+/// Load a model by the library's one rule (`soma::io::model_file::load_named`): `builtin:NAME`,
 /// a regular file, else a built-in name.
 pub fn resolve_model(arg: &str) -> Result<Model, CliError> {
-    anthropometry::load_named(arg, None).map_err(CliError::from)
+    soma::io::model_file::load_named(arg, None).map_err(CliError::from)
 }
 
 fn run(command: Command) -> Result<(String, u8), CliError> {

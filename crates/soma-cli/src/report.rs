@@ -81,12 +81,7 @@ pub(crate) fn matrix_text(out: &mut String, m: &Matrix3<f64>, f: f64, d: usize, 
 pub fn models(format: Format) -> String {
     let loaded: Vec<_> = BUILTINS
         .iter()
-        .map(|b| {
-            (
-                b,
-                soma::anthropometry::load_builtin(b.name).and_then(Result::ok),
-            )
-        })
+        .map(|b| (b, soma::anthropometry::load_builtin(b.name).ok()))
         .collect();
     if format == Format::Json {
         let list: Vec<Value> = loaded

@@ -29,7 +29,7 @@ impl Lcg {
 type State = (Configuration, Vec<f64>, Vec<f64>, Vec<f64>);
 
 fn bench(c: &mut Criterion) {
-    let model = load_builtin("huston-male-50").unwrap().unwrap();
+    let model = load_builtin("huston-male-50").unwrap();
     let dof = 3 * model.len() + 3;
     let mut rng = Lcg(1);
     let states: Vec<State> = (0..64)

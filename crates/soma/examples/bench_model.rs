@@ -12,13 +12,9 @@ fn main() -> ExitCode {
         .nth(1)
         .unwrap_or_else(|| DEFAULT_MODEL.to_string());
     let model = match load_builtin(&name) {
-        Some(Ok(m)) => m,
-        Some(Err(e)) => {
+        Ok(m) => m,
+        Err(e) => {
             eprintln!("bench_model: {e}");
-            return ExitCode::FAILURE;
-        }
-        None => {
-            eprintln!("bench_model: no built-in model '{name}'");
             return ExitCode::FAILURE;
         }
     };

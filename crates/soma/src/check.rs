@@ -378,7 +378,7 @@ mod tests {
     use crate::anthropometry::load_builtin;
 
     fn findings(name: &str) -> Vec<Finding> {
-        check_model(&load_builtin(name).unwrap().unwrap())
+        check_model(&load_builtin(name).unwrap())
     }
 
     fn bodies(f: &[Finding], rule: &str) -> Vec<usize> {

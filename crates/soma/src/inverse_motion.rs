@@ -380,7 +380,7 @@ mod tests {
 
     #[test]
     fn sinusoid_speeds_and_accelerations_match_the_exact_ones() {
-        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let m = load_builtin("huston-male-50").unwrap();
         let (amp, f) = (0.8, 1.0);
         let motion = sinusoid(&m, amp, f);
         let filtered = check_speeds(&m, &motion, amp, f);
@@ -409,7 +409,7 @@ mod tests {
 
     #[test]
     fn faults() {
-        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let m = load_builtin("huston-male-50").unwrap();
         let mut motion = sinusoid(&m, 0.5, 1.0);
         motion.time_s[100] += 0.003;
         assert!(matches!(
@@ -442,7 +442,7 @@ mod tests {
     fn a_motion_through_the_bryant_singularity() {
         // The elbow flexes through 90 degrees (β = π/2 + 0.5 sin 2πt, cos β = 0 twice a
         // second): the speeds and rates still match the exact ones.
-        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let m = load_builtin("huston-male-50").unwrap();
         let (amp, f) = (0.5, 1.0);
         let mut motion = sinusoid(&m, amp, f);
         for (i, c) in motion.frames.iter_mut().enumerate() {

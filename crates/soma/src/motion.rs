@@ -103,7 +103,7 @@ mod tests {
 
     #[test]
     fn validate_catches_each_fault() {
-        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let m = load_builtin("huston-male-50").unwrap();
         let c = Configuration::reference(&m);
         let ok = Motion {
             source: "test".into(),

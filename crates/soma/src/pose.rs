@@ -29,8 +29,8 @@
 
 use crate::dynamics::{ExternalLoad, LoadFrame};
 use crate::io::located::{column_of as col_of, line_of, SourceMap};
+use crate::io::model_file::Syntax;
 use crate::kinematics::{coordinate_names, Configuration};
-use crate::model::file::Syntax;
 use crate::model::Model;
 use crate::units::{self, UnitError};
 use nalgebra::Vector3;
@@ -990,7 +990,7 @@ mod tests {
     use std::f64::consts::PI;
 
     fn male() -> Model {
-        load_builtin("huston-male-50").unwrap().unwrap()
+        load_builtin("huston-male-50").unwrap()
     }
 
     const D: f64 = PI / 180.0;

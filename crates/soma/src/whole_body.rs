@@ -97,7 +97,7 @@ mod tests {
 
     #[test]
     fn sum_over_segments_equals_composite() {
-        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let m = load_builtin("huston-male-50").unwrap();
         let w = WholeBody::reference(&m).unwrap();
         assert!((w.properties.mass - 80.42).abs() < 1e-9);
         // Direct sum about O of each segment (parallel axis per segment) equals the composite

@@ -1,9 +1,9 @@
 //! The model format documentation (`docs/model-format.md`, `docs/model.schema.json`) against the
-//! parser (`soma::model::file`): the examples load and agree, the schema accepts every example
+//! parser (`soma::io::model_file`): the examples load and agree, the schema accepts every example
 //! and shipped model and rejects what the parser rejects, and the page names every key.
 
 use serde_json::{json, Value};
-use soma::model::file::{load_model, parse_model, Syntax};
+use soma::io::model_file::{load_model, parse_model, Syntax};
 use soma::units;
 use std::path::{Path, PathBuf};
 

@@ -41,7 +41,7 @@ fn allocations_in(f: impl FnOnce()) -> usize {
 
 #[test]
 fn hot_loops_allocate_nothing() {
-    let model = load_builtin("huston-male-50").unwrap().unwrap();
+    let model = load_builtin("huston-male-50").unwrap();
     let q: Vec<f64> = (0..54).map(|i| 0.5 * ((i as f64) * 1.7).sin()).collect();
     let y: Vec<f64> = (0..54).map(|i| ((i as f64) * 0.3).cos()).collect();
     let ydot: Vec<f64> = (0..54).map(|i| ((i as f64) * 0.9).sin()).collect();

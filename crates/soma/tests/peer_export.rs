@@ -88,7 +88,7 @@ fn rel(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
 /// The male model with every central inertia turned by a fixed rotation, so that every product
 /// of inertia is non-zero and its sign convention is tested.
 fn full_inertia_model() -> Model {
-    let m = load_builtin("huston-male-50").unwrap().unwrap();
+    let m = load_builtin("huston-male-50").unwrap();
     let bodies = m
         .bodies()
         .iter()
@@ -125,8 +125,8 @@ fn exported_files_agree_with_their_tools() {
     };
     let require = std::env::var_os("SOMA_REQUIRE_PEERS").is_some();
     let models = [
-        load_builtin("huston-male-50").unwrap().unwrap(),
-        load_builtin("huston-female-50").unwrap().unwrap(),
+        load_builtin("huston-male-50").unwrap(),
+        load_builtin("huston-female-50").unwrap(),
         full_inertia_model(),
     ];
     let dir = std::env::temp_dir().join(format!("soma-peer-export-{}", std::process::id()));

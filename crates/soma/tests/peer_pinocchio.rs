@@ -52,7 +52,7 @@ fn pinocchio_agrees_on_random_states() {
         }
     };
     for name in ["huston-male-50", "huston-female-50"] {
-        let model = load_builtin(name).unwrap().unwrap();
+        let model = load_builtin(name).unwrap();
         let n = model.len();
         let dof = 3 * n + 3;
         let bodies: Vec<Value> = model

@@ -25,9 +25,7 @@ fn totals(m: &Model) -> [f64; 5] {
 }
 
 fn huston(sex: Sex) -> Model {
-    soma::anthropometry::load_builtin(soma::anthropometry::tables::huston_builtin(sex))
-        .unwrap()
-        .unwrap()
+    soma::anthropometry::load_builtin(soma::anthropometry::tables::huston_builtin(sex)).unwrap()
 }
 
 #[test]
@@ -129,8 +127,9 @@ fn generated_models_have_the_stature_and_load_back() {
             let head = reference_landmark(&g.model, "head_top").unwrap();
             assert!(head.y.abs() < 1e-12);
             let text = soma::anthropometry::tables::generated_toml(&g);
-            let back = soma::model::file::parse_model(&text, soma::model::file::Syntax::Toml, None)
-                .unwrap_or_else(|e| panic!("{kind:?} {sex}: {e}"));
+            let back =
+                soma::io::model_file::parse_model(&text, soma::io::model_file::Syntax::Toml, None)
+                    .unwrap_or_else(|e| panic!("{kind:?} {sex}: {e}"));
             assert_eq!(back.len(), 17);
             assert!((back.total_mass() - 80.0).abs() < 1e-9);
             let w = WholeBody::reference(&back).unwrap();

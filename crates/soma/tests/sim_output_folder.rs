@@ -13,9 +13,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 fn model() -> Model {
-    load_builtin("huston-male-50")
-        .expect("built in")
-        .expect("parses")
+    load_builtin("huston-male-50").expect("parses")
 }
 
 fn info() -> RunInfo {

@@ -3,12 +3,9 @@
 //! The built-in models are shipped as ordinary model files (`data/models/*.toml` in the
 //! repository), compiled into the library, and load through the same parser as a user's file.
 
-use crate::io::read::{resolve_source, ReadError, Source};
-use crate::model::file::{
-    parse_model, read_model, FileErrorKind, ModelFileError, ModelSource, Syntax,
-};
+use crate::io::model_file::{parse_model, ModelFileError, Syntax};
 use crate::model::Model;
-use std::path::Path;
+use thiserror::Error;
 
 pub mod geometric;
 pub mod scaling;
@@ -49,9 +46,34 @@ pub fn builtin(name: &str) -> Option<&'static Builtin> {
         .find(|b| b.name.eq_ignore_ascii_case(name.trim()))
 }
 
-/// Load a built-in model by name. `None` if there is no such built-in.
-pub fn load_builtin(name: &str) -> Option<Result<Model, ModelFileError>> {
-    builtin(name).map(Builtin::load)
+/// Why a built-in model cannot be loaded.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum BuiltinError {
+    /// No built-in of that name.
+    #[error("no built-in model '{name}' (built-ins: {})", known.join(", "))]
+    NotFound {
+        /// The name asked for.
+        name: String,
+        /// The built-in names.
+        known: Vec<&'static str>,
+    },
+    /// The built-in's model file does not load (a bug in soma).
+    #[error(transparent)]
+    Model(#[from] ModelFileError),
+}
+
+/// The names of the built-in models, the default first.
+pub fn builtin_names() -> Vec<&'static str> {
+    BUILTINS.iter().map(|b| b.name).collect()
+}
+
+/// Load a built-in model by name (any case).
+pub fn load_builtin(name: &str) -> Result<Model, BuiltinError> {
+    let b = builtin(name).ok_or_else(|| BuiltinError::NotFound {
+        name: name.to_string(),
+        known: builtin_names(),
+    })?;
+    Ok(b.load()?)
 }
 
 impl Builtin {
@@ -62,51 +84,6 @@ impl Builtin {
             Syntax::Toml,
             Some(&format!("builtin:{}", self.name)),
         )
-    }
-}
-
-/// Load the model that an argument names (on the command line, or a scenario's `model`), by the
-/// one rule of [`resolve_source`]: `builtin:NAME` is a built-in only; a bare name is a regular
-/// file of that name if there is one (relative to `dir` when given), else the built-in of that
-/// name; a directory does not shadow a built-in.
-pub fn load_named(arg: &str, dir: Option<&Path>) -> Result<Model, ModelFileError> {
-    load_named_with_source(arg, dir).map(|(m, _)| m)
-}
-
-/// [`load_named`], with where the model came from ([`ModelSource`]: `builtin:NAME` or the
-/// file's absolute path, and the content hash of the text the model was built from).
-pub fn load_named_with_source(
-    arg: &str,
-    dir: Option<&Path>,
-) -> Result<(Model, ModelSource), ModelFileError> {
-    let names = || {
-        BUILTINS
-            .iter()
-            .map(|b| b.name)
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    let not_builtin = |file_checked: bool| {
-        ModelFileError::new(FileErrorKind::NotBuiltin {
-            file_checked,
-            builtins: names(),
-        })
-        .in_file(Some(arg))
-    };
-    match resolve_source(arg, dir, |n| builtin(n).is_some()) {
-        Source::Builtin(name) => match builtin(name) {
-            Some(b) => Ok((b.load()?, ModelSource::builtin(b))),
-            None => Err(not_builtin(false)),
-        },
-        Source::File(path) => read_model(&path)
-            .map(|(m, text)| (m, ModelSource::file(&path, &text)))
-            .map_err(|e| {
-                if e.kind == FileErrorKind::Io(ReadError::NotFound) {
-                    not_builtin(true)
-                } else {
-                    e
-                }
-            }),
     }
 }
 

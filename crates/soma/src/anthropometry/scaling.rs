@@ -280,7 +280,7 @@ mod tests {
     use crate::whole_body::WholeBody;
 
     fn male() -> Model {
-        load_builtin("huston-male-50").unwrap().unwrap()
+        load_builtin("huston-male-50").unwrap()
     }
 
     #[test]
@@ -289,7 +289,7 @@ mod tests {
         // head top 2.7285 ft above O1; left heel 3.329 ft below (right heel 3.309 ft).
         assert!((h - 6.0575 * FOOT).abs() < 1e-12, "{h}");
         assert!((h - 1.846).abs() < 0.001);
-        let f = load_builtin("huston-female-50").unwrap().unwrap();
+        let f = load_builtin("huston-female-50").unwrap();
         let hf = reference_stature(&f).unwrap();
         assert!(hf > 1.4 && hf < h, "{hf}");
     }

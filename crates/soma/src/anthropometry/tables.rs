@@ -386,10 +386,10 @@ pub struct Generated {
     pub tolerance: Option<Tolerance>,
 }
 
-/// The model file of a generated model: [`crate::model::file::to_toml`], plus the
+/// The model file of a generated model: [`crate::io::model_file::to_toml`], plus the
 /// `[tolerance]` table when the model inherits a source's rounding (so that it loads back).
 pub fn generated_toml(g: &Generated) -> String {
-    let mut s = crate::model::file::to_toml(&g.model);
+    let mut s = crate::io::model_file::to_toml(&g.model);
     if let Some(t) = g.tolerance {
         // Tolerance::printed multiplies the half unit by three.
         s.push_str(&format!(
@@ -414,15 +414,10 @@ fn huston(sex: Sex) -> Result<(Model, Option<Tolerance>), GenerateError> {
         table: "huston",
         problem: format!("no built-in {name}"),
     })?;
-    let model = super::load_builtin(name)
-        .ok_or(GenerateError::Table {
-            table: "huston",
-            problem: format!("no built-in {name}"),
-        })?
-        .map_err(|e| GenerateError::Table {
-            table: "huston",
-            problem: e.to_string(),
-        })?;
+    let model = b.load().map_err(|e| GenerateError::Table {
+        table: "huston",
+        problem: e.to_string(),
+    })?;
     // The built-in's rounding, from its file (Tolerance::printed of the half unit).
     #[derive(Deserialize)]
     struct Tol {

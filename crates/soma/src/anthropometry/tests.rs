@@ -40,7 +40,7 @@ const MALE_CSV: &str = include_str!("../../../../data/source/huston17_male50.csv
 const FEMALE_CSV: &str = include_str!("../../../../data/source/huston17_female50.csv");
 
 fn check_against_table(name: &str, csv: &str, corrected: &[(usize, usize, f64)]) {
-    let m = load_builtin(name).unwrap().unwrap();
+    let m = load_builtin(name).unwrap();
     let rows = rows(csv);
     assert_eq!(m.len(), 17);
     assert_eq!(rows.len(), 17);
@@ -94,8 +94,8 @@ fn builtin_models_match_printed_tables() {
 
 #[test]
 fn printed_totals() {
-    let male = load_builtin("huston-male-50").unwrap().unwrap();
-    let female = load_builtin("huston-female-50").unwrap().unwrap();
+    let male = load_builtin("huston-male-50").unwrap();
+    let female = load_builtin("huston-female-50").unwrap();
     // Table 10.4: 80.42 kg, 177.32 lb, 5.51 slug.
     assert!(
         (male.total_mass() - 80.42).abs() < 1e-9,
@@ -120,7 +120,7 @@ fn printed_totals() {
 
 #[test]
 fn every_erratum_is_recorded() {
-    let female = load_builtin("huston-female-50").unwrap().unwrap();
+    let female = load_builtin("huston-female-50").unwrap();
     let e = female
         .errata()
         .iter()
@@ -132,7 +132,7 @@ fn every_erratum_is_recorded() {
     // The hands and feet are accepted with triangle-inequality warnings (within rounding).
     let warned: Vec<usize> = female.warnings().iter().map(|w| w.body).collect();
     assert_eq!(warned, vec![6, 11, 14, 17]);
-    let male = load_builtin("huston-male-50").unwrap().unwrap();
+    let male = load_builtin("huston-male-50").unwrap();
     assert!(male.warnings().is_empty(), "{:?}", male.warnings());
     assert!(male
         .errata()
@@ -147,7 +147,7 @@ fn printed_female_lumbar_is_rejected() {
         "inertia = [0.0546, 0.0334, 0.0534]",
         "inertia = [0.0546, 0.0334, 0.534]",
     );
-    let e = crate::model::file::parse_model(&text, Syntax::Toml, Some("f.toml")).unwrap_err();
+    let e = crate::io::model_file::parse_model(&text, Syntax::Toml, Some("f.toml")).unwrap_err();
     assert_eq!(e.body, Some(2));
     assert!(e.to_string().contains("triangle inequality"), "{e}");
 }

@@ -363,7 +363,7 @@ mod tests {
 
     #[test]
     fn nothing_prescribed_is_the_aba() {
-        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let m = load_builtin("huston-male-50").unwrap();
         let mut r = Lcg(7);
         let mut ws = Workspace::new(&m);
         let mut ws2 = Workspace::new(&m);
@@ -391,7 +391,7 @@ mod tests {
 
     #[test]
     fn everything_prescribed_is_the_rnea() {
-        let m = load_builtin("huston-female-50").unwrap().unwrap();
+        let m = load_builtin("huston-female-50").unwrap();
         let mut r = Lcg(11);
         let mut ws = Workspace::new(&m);
         let mut ws2 = Workspace::new(&m);
@@ -475,7 +475,7 @@ mod tests {
 
     #[test]
     fn mixed_prescriptions_agree_with_the_mass_matrix() {
-        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let m = load_builtin("huston-male-50").unwrap();
         let mut r = Lcg(3);
         let mut ws = Workspace::new(&m);
         for trial in 0..200 {
@@ -523,7 +523,8 @@ mod tests {
         ))
         .unwrap();
         let m =
-            crate::model::file::parse_model(&text, crate::model::file::Syntax::Toml, None).unwrap();
+            crate::io::model_file::parse_model(&text, crate::io::model_file::Syntax::Toml, None)
+                .unwrap();
         let mut r = Lcg(5);
         let mut ws = Workspace::new(&m);
         let dof = 3 * m.len() + 3;
@@ -594,7 +595,7 @@ mod tests {
     /// forces taken at y + h a: τ - h C a on the joints, f - h B a_true on the bodies. With
     /// `unsymmetric`, the damping matrices have an unsymmetric part.
     fn implicit_fixed_point(seed: u64, unsymmetric: bool) {
-        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let m = load_builtin("huston-male-50").unwrap();
         let mut r = Lcg(seed);
         let skew = |r: &mut Lcg, scale: f64| {
             if unsymmetric {
@@ -693,7 +694,7 @@ mod tests {
 
     #[test]
     fn bad_input_is_an_error() {
-        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let m = load_builtin("huston-male-50").unwrap();
         let mut ws = Workspace::new(&m);
         let cfg = Configuration::reference(&m);
         let y = vec![0.0; 54];

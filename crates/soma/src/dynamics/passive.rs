@@ -540,7 +540,7 @@ mod tests {
     fn spring_is_conservative() {
         // dV/dt along a motion equals minus the power of the spring moments: V(t+h) - V(t-h)
         // over 2h = -τ · y.
-        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let m = load_builtin("huston-male-50").unwrap();
         let neutral = crate::rotation::bryant_matrix(0.2, -0.1, 0.3);
         let props: Vec<Option<JointProperties>> = (0..17)
             .map(|k| {
@@ -580,7 +580,7 @@ mod tests {
     fn damping_matrices_are_the_speed_derivatives() {
         // C_k = -∂τ_k/∂ŷ_k by central differences, with damping, friction and limits active
         // (angles 0.3 rad past limits of ±0.1, at rest and moving).
-        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let m = load_builtin("huston-male-50").unwrap();
         let props: Vec<Option<JointProperties>> = (0..17)
             .map(|k| {
                 Some(JointProperties {
@@ -646,7 +646,7 @@ mod tests {
 
     #[test]
     fn damping_friction_and_limits_resist() {
-        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let m = load_builtin("huston-male-50").unwrap();
         let mut props = vec![None; 17];
         props[4] = Some(JointProperties {
             damping: 2.0,
@@ -698,7 +698,7 @@ mod tests {
         // offsets from the neutral orientation and past the limits: the terms K leaves out are
         // the moment times the turning of its axis). Springs about a tilted neutral, with cubic
         // stiffening; then limits alone, each angle 1e-4 rad past its bound.
-        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let m = load_builtin("huston-male-50").unwrap();
         let neutral = crate::rotation::bryant_matrix(0.3, -0.2, 0.5);
         let mut r = crate::test_util::Lcg(41);
         let springs: Vec<Option<JointProperties>> = (0..17)
@@ -784,7 +784,7 @@ mod tests {
         // A knee (body 13) flexed 120° about Y, range [0, 140]° in flexion and ±5°, ±10°
         // elsewhere: within its range with limits in Y, X, Z order. In Huston's X, Y, Z order
         // the same rotation reads α = γ = 180°, β = 60°, past the α and γ limits.
-        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let m = load_builtin("huston-male-50").unwrap();
         let limits = |sequence| AngleLimits {
             lower: [-5f64.to_radians(), 0.0, -10f64.to_radians()],
             upper: [5f64.to_radians(), 140f64.to_radians(), 10f64.to_radians()],
@@ -819,7 +819,7 @@ mod tests {
         // the angles' domains); and the quick test does answer "within" for all three angles,
         // for none and for some (then only the others are decomposed).
         use std::f64::consts::PI;
-        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let m = load_builtin("huston-male-50").unwrap();
         let mut r = crate::test_util::Lcg(7);
         let (mut within, mut not_within, mut partly) = (0, 0, 0);
         for trial in 0..400 {

@@ -7,7 +7,7 @@ use crate::model::Model;
 use nalgebra::{DMatrix, DVector, Rotation3, Vector3};
 
 fn male() -> Model {
-    load_builtin("huston-male-50").unwrap().unwrap()
+    load_builtin("huston-male-50").unwrap()
 }
 
 struct Lcg(u64);
@@ -194,7 +194,8 @@ origin = [0, 0, 0]
 mass_center = [0.1, -0.2, 0.05]
 inertia = [0.4, 0.3, 0.2]
 "#;
-    let m = crate::model::file::parse_model(text, crate::model::file::Syntax::Toml, None).unwrap();
+    let m = crate::io::model_file::parse_model(text, crate::io::model_file::Syntax::Toml, None)
+        .unwrap();
     let mut ws = Workspace::new(&m);
     let cfg = Configuration::from_coordinates(&m, &[0.5, 0.2, 1.0, 0.3, -0.4, 0.7]).unwrap();
     let y = [0.3, -0.2, 0.1, 1.0, 2.0, -0.5];
@@ -403,7 +404,8 @@ origin = [0, 0, -1]
 mass_center = [0, 0, 0]
 inertia = [0, 0, 0]
 "#;
-    let m = crate::model::file::parse_model(text, crate::model::file::Syntax::Toml, None).unwrap();
+    let m = crate::io::model_file::parse_model(text, crate::io::model_file::Syntax::Toml, None)
+        .unwrap();
     let mut ws = Workspace::new(&m);
     let cfg = Configuration::reference(&m);
     let y = vec![0.0; 9];
@@ -423,7 +425,7 @@ fn double_pendulum_matches_lagrange() {
     //         + [(m1 c1 + m2 l1) g sin θ1, m2 c2 g sin θ2] = 0.
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../examples/models/double-pendulum.toml");
-    let m = crate::model::file::load_model(&path).unwrap();
+    let m = crate::io::model_file::load_model(&path).unwrap();
     assert_eq!(m.root(), crate::model::RootJoint::Pinned);
     let (m1, c1, i1, l1) = (2.0, 1.0, 0.002, 1.0);
     let (m2, c2, i2) = (1.0, 0.8, 0.001);

@@ -6,6 +6,8 @@
 //!   resolves a built-in or file name (`builtin:NAME`).
 //! - [`located`]: the one located-error type ([`located::Located`]: file, line, column, key)
 //!   and the TOML/JSON source map that finds the line of a key path.
+//! - [`model_file`]: the soma model file (TOML or JSON; docs/model-format.md), and the one rule
+//!   that resolves a model argument ([`model_file::load_named`]: a file or `builtin:NAME`).
 //! - [`measurements`]: the measurement file (Yeadon's 95 measurements; docs/measurements.md).
 //! - [`import`]: motions from OpenSim `.mot`/`.sto`, BVH and C3D markers
 //!   (docs/motion-import.md).
@@ -14,6 +16,7 @@ pub mod export;
 pub mod import;
 pub mod located;
 pub mod measurements;
+pub mod model_file;
 pub mod read;
 
 use std::borrow::Cow;

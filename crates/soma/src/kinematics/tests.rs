@@ -8,7 +8,7 @@ use crate::units::FOOT;
 use nalgebra::{DVector, Matrix3, Rotation3, Vector3};
 
 fn male() -> Model {
-    load_builtin("huston-male-50").unwrap().unwrap()
+    load_builtin("huston-male-50").unwrap()
 }
 
 /// A model with the given lower body array and arbitrary, distinct geometry.

@@ -256,7 +256,7 @@ mod tests {
 
     #[test]
     fn coordinate_index_agrees_with_coordinate_names() {
-        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let m = load_builtin("huston-male-50").unwrap();
         for (i, n) in coordinate_names(&m).iter().enumerate() {
             assert_eq!(m.coordinate_index(n), Ok(i), "{n}");
         }
@@ -277,7 +277,7 @@ mod tests {
 
     #[test]
     fn parent_index_is_the_lower_body_index() {
-        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let m = load_builtin("huston-male-50").unwrap();
         assert_eq!(m.parent_index(1), None);
         assert_eq!(m.parent_index(0), None);
         assert_eq!(m.parent_index(m.len() + 1), None);

@@ -1,12 +1,11 @@
 //! Bodies and models: the immutable description of an open tree of rigid segments.
 //!
 //! A [`Model`] is built once from [`BodySpec`]s (in code, or from a model file by
-//! [`file::parse_model`]), checked once, and never changes. Everything that depends on a posture
+//! [`crate::io::model_file::parse_model`]), checked once, and never changes. Everything that depends on a posture
 //! or a motion lives elsewhere (per-evaluation data), so a model can be shared between threads.
 
 #![allow(non_snake_case)]
 
-pub mod file;
 mod layout;
 pub use layout::{
     coordinate_names, from_opensim, moment_names, mot_names, speed_names, to_opensim, LayoutError,

@@ -138,10 +138,10 @@ pub struct RunInfo {
     /// The model's name, e.g. `huston-male-50`.
     pub model: String,
     /// Where the model came from: `builtin:NAME` or the model file's absolute path
-    /// ([`crate::model::file::ModelSource`]).
+    /// ([`crate::io::model_file::ModelSource`]).
     pub model_source: String,
     /// The content hash of the model's text, `fnv1a64:` and 16 hex digits
-    /// ([`crate::model::file::content_hash`]).
+    /// ([`crate::io::model_file::content_hash`]).
     pub model_hash: String,
     /// Free text: what the run shows.
     pub description: String,
@@ -1827,9 +1827,7 @@ mod tests {
     }
 
     fn male() -> Model {
-        crate::anthropometry::load_builtin("huston-male-50")
-            .expect("built in")
-            .expect("parses")
+        crate::anthropometry::load_builtin("huston-male-50").expect("parses")
     }
 
     #[test]

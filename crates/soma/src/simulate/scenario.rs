@@ -9,8 +9,8 @@ use super::system::{Driver, Setup, TimedLoad};
 use crate::anthropometry;
 use crate::dynamics::{AngleLimits, ExternalLoad, JointProperties, LoadFrame};
 use crate::io::located::line_of;
+use crate::io::model_file::ModelSource;
 use crate::io::read::{read_text, resolve_source, ReadError, Source, BUILTIN_PREFIX, TEXT_CAP};
-use crate::model::file::ModelSource;
 use crate::model::{escaped, name_problem, Model, NameKind};
 use crate::pose::{parse_pose, resolve_body, Pose};
 use crate::units;
@@ -378,7 +378,7 @@ pub fn parse_scenario(
         }
         _ => model_arg,
     };
-    let (model, model_source) = anthropometry::load_named_with_source(&model_arg, dir)
+    let (model, model_source) = crate::io::model_file::load_named_with_source(&model_arg, dir)
         .map_err(|e| fail("model", e.to_string()))?;
     let af = units::angle_factor(raw.units.as_deref().unwrap_or("deg"))
         .map_err(|e| fail("units", e.to_string()))?;
@@ -449,7 +449,7 @@ pub fn parse_scenario(
     let initial = match &raw.initial {
         Some(t) => {
             let s = toml::to_string(t).map_err(|e| fail("initial", e.to_string()))?;
-            parse_pose(&model, &s, crate::model::file::Syntax::Toml, None).map_err(|e| {
+            parse_pose(&model, &s, crate::io::model_file::Syntax::Toml, None).map_err(|e| {
                 // The pose reader's line numbers count within the re-serialized table: name
                 // the key instead.
                 let key = match &e.key {
@@ -459,7 +459,7 @@ pub fn parse_scenario(
                 fail(&key, e.kind.to_string())
             })?
         }
-        None => parse_pose(&model, "", crate::model::file::Syntax::Toml, None)
+        None => parse_pose(&model, "", crate::io::model_file::Syntax::Toml, None)
             .map_err(|e| fail("initial", e.to_string()))?,
     };
     // Passive joints: [joints.default] for every joint, then per joint.
@@ -764,9 +764,7 @@ radius = 0.05
 
     #[test]
     fn contact_sphere_named_like_a_default_sphere_is_an_error() {
-        let m = anthropometry::load_builtin(anthropometry::DEFAULT_MODEL)
-            .unwrap()
-            .unwrap();
+        let m = anthropometry::load_builtin(anthropometry::DEFAULT_MODEL).unwrap();
         let taken = default_spheres(&m)[0].name.clone();
         let text = format!(
             "name = \"x\"\nduration = 0.1\n[contact]\nspheres = \"default\"\n[[contact.sphere]]\nname = \"{taken}\"\nbody = \"1\"\ncenter = [0, 0, 0]\nradius = 0.05\n"

@@ -13,7 +13,7 @@ use nalgebra::Vector3;
 use std::sync::atomic::AtomicBool;
 
 fn male() -> Model {
-    load_builtin("huston-male-50").unwrap().unwrap()
+    load_builtin("huston-male-50").unwrap()
 }
 
 fn setup(model: &Model) -> Setup {
@@ -278,7 +278,7 @@ fn quiet_standing(method: Method) {
     // The female model: the male's printed leg lengths differ by 2 cm (Table 10.5, body 16
     // origin z -1.55 ft vs -1.53 ft; see `soma check`), and standing on two feet with stiff
     // joints he leans and topples sideways.
-    let m = load_builtin("huston-female-50").unwrap().unwrap();
+    let m = load_builtin("huston-female-50").unwrap();
     // Standing still needs the centre of pressure under the mass centre. In the reference
     // posture the mass centre is over the ankles, 5 cm in front of the heels; leaning 4.5
     // degrees forward at the ankles puts it over the middle of the feet. The joints are stiff

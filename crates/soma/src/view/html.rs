@@ -198,7 +198,7 @@ mod tests {
 
     #[test]
     fn the_page_is_self_contained_and_holds_the_data() {
-        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let m = load_builtin("huston-male-50").unwrap();
         let motion = Motion {
             source: "a </script> test".into(),
             time_s: vec![0.0],

@@ -378,7 +378,7 @@ mod tests {
 
     #[test]
     fn a_standing_body_is_taller_than_wide_with_the_head_on_top() {
-        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let m = load_builtin("huston-male-50").unwrap();
         let motion = Motion {
             source: "reference".into(),
             time_s: vec![0.0],
@@ -434,7 +434,7 @@ mod tests {
 
     #[test]
     fn bad_options_are_errors() {
-        let m = load_builtin("huston-male-50").unwrap().unwrap();
+        let m = load_builtin("huston-male-50").unwrap();
         let motion = Motion {
             source: "reference".into(),
             time_s: vec![0.0],

@@ -5,9 +5,9 @@
 //! file, for plots.
 
 use super::ViewError;
+use crate::io::model_file::{content_hash, parse_model, Syntax, BUILTIN_PREFIX};
 use crate::io::read::{read_text, DATA_CAP, TEXT_CAP};
 use crate::kinematics::{coordinate_names, Configuration};
-use crate::model::file::{content_hash, parse_model, Syntax, BUILTIN_PREFIX};
 use crate::model::Model;
 use crate::motion::Motion;
 use std::path::{Path, PathBuf};

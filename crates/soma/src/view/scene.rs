@@ -244,13 +244,13 @@ mod tests {
     use crate::rotation::bryant_matrix;
 
     fn model() -> Model {
-        load_builtin("huston-male-50").unwrap().unwrap()
+        load_builtin("huston-male-50").unwrap()
     }
 
     #[test]
     fn semi_axes_reproduce_the_principal_moments() {
         for name in ["huston-male-50", "huston-female-50"] {
-            let m = load_builtin(name).unwrap().unwrap();
+            let m = load_builtin(name).unwrap();
             let motion = Motion {
                 source: "test".into(),
                 time_s: vec![0.0],

@@ -5,7 +5,7 @@ use super::measurements::*;
 use super::yeadon::*;
 use crate::inertia::MassProperties;
 use crate::io::measurements::{parse_measurements, MeasurementSyntax};
-use crate::model::file::{parse_model, to_toml, Syntax};
+use crate::io::model_file::{parse_model, to_toml, Syntax};
 use crate::whole_body::WholeBody;
 use approx::assert_relative_eq;
 

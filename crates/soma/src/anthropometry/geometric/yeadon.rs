@@ -614,9 +614,8 @@ fn assemble(
     shoulder_y: f64,
     hip_y: f64,
 ) -> Result<YeadonModel, MeasurementError> {
-    let template = crate::anthropometry::load_builtin("huston-male-50")
-        .expect("built-in")
-        .expect("the built-in model loads");
+    let template =
+        crate::anthropometry::load_builtin("huston-male-50").expect("the built-in model loads");
     let g = |n: &str| m.get(n);
     let z = |h: f64| Vector3::new(0.0, 0.0, h);
     // Body origins in R (reference posture; every body frame parallel to R).

@@ -2,7 +2,7 @@ use super::*;
 use crate::anthropometry::load_builtin;
 
 fn male() -> Model {
-    load_builtin("huston-male-50").unwrap().unwrap()
+    load_builtin("huston-male-50").unwrap()
 }
 
 #[test]
@@ -172,7 +172,7 @@ fn strict_triangle_moves_principal_moments_least() {
 
 #[test]
 fn only_mjcf_adjusts_inertias_and_only_where_the_triangle_inequality_fails() {
-    let f = load_builtin("huston-female-50").unwrap().unwrap();
+    let f = load_builtin("huston-female-50").unwrap();
     let adj = inertia_adjustments(&f, Format::Mjcf);
     let bodies: Vec<usize> = adj.iter().map(|a| a.body).collect();
     assert_eq!(bodies.len(), 4, "{bodies:?}");

@@ -12,7 +12,7 @@ use crate::rotation::{angles_from_matrix, Axis, Convention, Sequence};
 use nalgebra::{Matrix3, Vector3};
 
 fn model() -> Model {
-    load_builtin("huston-male-50").unwrap().unwrap()
+    load_builtin("huston-male-50").unwrap()
 }
 
 /// A deterministic motion: every joint moves on its own sinusoids (up to ~40 degrees).
