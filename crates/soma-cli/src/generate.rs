@@ -4,10 +4,10 @@
 //! file parses, reports and writes.
 
 use crate::CliError;
-use soma::anthropometry::geometric::measurements::load_measurements;
 use soma::anthropometry::geometric::yeadon::yeadon_model;
 use soma::anthropometry::scaling::Subject;
 use soma::anthropometry::tables::{generate, generated_toml, Sex, TableKind};
+use soma::io::measurements::load_measurements;
 use std::path::Path;
 
 /// The options of `soma generate`.
@@ -81,7 +81,7 @@ pub fn run_measurements(
         m.mass = Some(kg);
     }
     let y = yeadon_model(&m)?;
-    let text = soma::model::file::to_toml(&y.model);
+    let text = soma::io::model_file::to_toml(&y.model);
     let Some(path) = output else {
         return Ok(text);
     };

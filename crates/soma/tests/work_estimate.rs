@@ -1,8 +1,9 @@
 //! The engine's work estimate ([`soma::simulate::estimate_work`]) against the results folder a
 //! run writes: the rows and numbers per row are those of the files, the bytes within 15%.
 
-use soma::simulate::output::{bytes_per_number, numbers_per_row, OutputFolder, RunInfo, RunStatus};
-use soma::simulate::{estimate_work, load_scenario, run, RowSize, RunSettings};
+use soma::results::{row_size, OutputFolder, RunInfo, RunStatus};
+use soma::simulate::{estimate_work, load_scenario, run, RunSettings};
+use soma::view::ResultPlots;
 use std::sync::atomic::AtomicBool;
 
 #[test]
@@ -20,10 +21,7 @@ fn the_size_estimate_follows_the_files_written() {
             duration: 0.2,
             ..sc.settings
         };
-        let row = RowSize {
-            numbers: numbers_per_row(sc.model.len(), sc.setup.contacts.len()),
-            bytes_per_number: bytes_per_number(None),
-        };
+        let row = row_size(&sc.model, sc.setup.contacts.len(), None);
         let e = estimate_work(&settings, row);
         let dir =
             std::env::temp_dir().join(format!("soma-work-estimate-{name}-{}", std::process::id()));
@@ -40,7 +38,7 @@ fn the_size_estimate_follows_the_files_written() {
             &mut |_| {},
         )
         .unwrap();
-        let s = out.finish(RunStatus::Completed).unwrap();
+        let s = out.finish(RunStatus::Completed, &ResultPlots).unwrap();
         assert_eq!(s.samples as f64, e.rows, "{name}");
         let mut bytes = 0u64;
         let mut numbers = 0usize;

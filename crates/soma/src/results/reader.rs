@@ -5,9 +5,9 @@
 //! file, for plots.
 
 use super::layout::{coordinate_columns, CSV_FILES};
+use crate::io::model_file::{content_hash, parse_model, Syntax, BUILTIN_PREFIX};
 use crate::io::read::{read_text, DATA_CAP, TEXT_CAP};
 use crate::kinematics::Configuration;
-use crate::model::file::{content_hash, parse_model, Syntax, BUILTIN_PREFIX};
 use crate::model::Model;
 use crate::motion::Motion;
 use std::path::{Path, PathBuf};

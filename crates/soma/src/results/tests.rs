@@ -52,9 +52,7 @@ fn record_rest(out: &mut OutputFolder, model: &Model, count: usize) -> Result<()
 }
 
 fn male() -> Model {
-    crate::anthropometry::load_builtin("huston-male-50")
-        .expect("built in")
-        .expect("parses")
+    crate::anthropometry::load_builtin("huston-male-50").expect("parses")
 }
 
 #[test]

@@ -32,9 +32,7 @@
 //! thigh a circle of radius √(r w)/2 from the Ls0 stadium's r and w, and the acromion stadium
 //! Ls5 of radius 0.57 r(Ls4) and the width of Ls4.
 
-use super::measurements::{
-    MeasurementError, MeasurementErrorDetail, MeasurementRule, Measurements,
-};
+use super::measurements::{MeasurementError, MeasurementRule, Measurements};
 use super::solids::{semi_ellipsoid, stadium_solid, SolidError, SolidProperties, Stadium};
 use crate::anthropometry::scaling::HEAD_TOP;
 use crate::inertia::{Inertia, MassProperties};
@@ -635,15 +633,14 @@ fn assemble(
     shoulder_y: f64,
     hip_y: f64,
 ) -> Result<YeadonModel, MeasurementError> {
-    let template = crate::anthropometry::load_builtin("huston-male-50")
-        .expect("built-in")
-        .expect("the built-in model loads");
+    let template =
+        crate::anthropometry::load_builtin("huston-male-50").expect("the built-in model loads");
     let g = |n: &str| m.get(n);
     let origin = body_origins(&g, zs, shoulder_y, hip_y);
     let bodies = yeadon_bodies(m, &template, &solids, &origin)?;
     let (landmarks, sole) = yeadon_landmarks(m, zs, &origin)?;
     let info = yeadon_info(m, given, scale, &bodies, landmarks, zs[8] - sole);
-    let model = Model::new(info, bodies).map_err(|e| model_error(m, e.to_string()))?;
+    let model = Model::new(info, bodies).map_err(|e| model_error(m, MeasurementRule::Model(e)))?;
     Ok(YeadonModel {
         model,
         solids,
@@ -705,7 +702,7 @@ fn yeadon_bodies(
             .map(|s| s.label)
             .collect();
         let whole = MassProperties::combine(&parts)
-            .map_err(|e| model_error(m, format!("body {k}: {e}")))?;
+            .map_err(|source| model_error(m, MeasurementRule::Combine { body: k, source }))?;
         bodies.push(Body {
             number: k,
             name: t.name.clone(),
@@ -819,12 +816,6 @@ fn yeadon_info(
     }
 }
 
-fn model_error(m: &Measurements, problem: String) -> MeasurementError {
-    MeasurementError(Box::new(MeasurementErrorDetail {
-        file: m.file.clone(),
-        line: None,
-        column: None,
-        measurement: None,
-        rule: MeasurementRule::Model(problem),
-    }))
+fn model_error(m: &Measurements, rule: MeasurementRule) -> MeasurementError {
+    MeasurementError::new(rule).in_file(m.file.as_deref())
 }

@@ -29,7 +29,7 @@ fn loads(r: &mut Lcg) -> Vec<ExternalLoad> {
 
 #[test]
 fn nothing_prescribed_is_the_aba() {
-    let m = load_builtin("huston-male-50").unwrap().unwrap();
+    let m = load_builtin("huston-male-50").unwrap();
     let mut r = Lcg(7);
     let mut ws = Workspace::new(&m);
     let mut ws2 = Workspace::new(&m);
@@ -57,7 +57,7 @@ fn nothing_prescribed_is_the_aba() {
 
 #[test]
 fn everything_prescribed_is_the_rnea() {
-    let m = load_builtin("huston-female-50").unwrap().unwrap();
+    let m = load_builtin("huston-female-50").unwrap();
     let mut r = Lcg(11);
     let mut ws = Workspace::new(&m);
     let mut ws2 = Workspace::new(&m);
@@ -141,7 +141,7 @@ fn mixed_by_crba(
 
 #[test]
 fn mixed_prescriptions_agree_with_the_mass_matrix() {
-    let m = load_builtin("huston-male-50").unwrap().unwrap();
+    let m = load_builtin("huston-male-50").unwrap();
     let mut r = Lcg(3);
     let mut ws = Workspace::new(&m);
     for trial in 0..200 {
@@ -188,7 +188,7 @@ fn pinned_root_prescribes_zero_translation() {
         "/../../examples/models/double-pendulum.toml"
     ))
     .unwrap();
-    let m = crate::model::file::parse_model(&text, crate::model::file::Syntax::Toml, None).unwrap();
+    let m = crate::io::model_file::parse_model(&text, crate::io::model_file::Syntax::Toml, None).unwrap();
     let mut r = Lcg(5);
     let mut ws = Workspace::new(&m);
     let dof = 3 * m.len() + 3;
@@ -259,7 +259,7 @@ fn point_damping_is_g_transpose_c_g() {
 /// forces taken at y + h a: τ - h C a on the joints, f - h B a_true on the bodies. With
 /// `unsymmetric`, the damping matrices have an unsymmetric part.
 fn implicit_fixed_point(seed: u64, unsymmetric: bool) {
-    let m = load_builtin("huston-male-50").unwrap().unwrap();
+    let m = load_builtin("huston-male-50").unwrap();
     let mut r = Lcg(seed);
     let skew = |r: &mut Lcg, scale: f64| {
         if unsymmetric {
@@ -358,7 +358,7 @@ fn implicit_fixed_point(seed: u64, unsymmetric: bool) {
 
 #[test]
 fn bad_input_is_an_error() {
-    let m = load_builtin("huston-male-50").unwrap().unwrap();
+    let m = load_builtin("huston-male-50").unwrap();
     let mut ws = Workspace::new(&m);
     let cfg = Configuration::reference(&m);
     let y = vec![0.0; 54];
