@@ -361,21 +361,31 @@ fn check_model_name(name: &str) -> Result<(), BuildError> {
     Ok(())
 }
 
-/// The rules of one body (`b`, the (i+1)-th, after `earlier`): numbering, names unique among the
-/// earlier bodies, mass, finite and bounded vectors, a physical inertia within `tol`; returns
-/// the inertia's warnings.
+/// The rules of one body (`b`, the (i+1)-th, after `earlier`): its numbering and names, then
+/// its values; returns the inertia's warnings.
 fn check_body(
     b: &Body,
     earlier: &[Body],
     i: usize,
     tol: Tolerance,
 ) -> Result<Vec<ModelWarning>, BuildError> {
-    let err = |b: &Body, field: Option<&'static str>, rule: ModelRule| BuildError {
+    check_body_names(b, earlier, i)?;
+    check_body_values(b, tol)
+}
+
+/// The error of a rule of body `b` at `field`.
+fn body_error(b: &Body, field: Option<&'static str>, rule: ModelRule) -> BuildError {
+    BuildError {
         body: Some(b.number),
         name: Some(b.name.clone()),
         field,
         rule,
-    };
+    }
+}
+
+/// Numbered i + 1; body and joint names valid and unique among the `earlier` bodies.
+fn check_body_names(b: &Body, earlier: &[Body], i: usize) -> Result<(), BuildError> {
+    let err = body_error;
     if b.number != i + 1 {
         return Err(err(
             b,
@@ -438,6 +448,13 @@ fn check_body(
             },
         ));
     }
+    Ok(())
+}
+
+/// Mass, finite and bounded vectors, a physical inertia within `tol`; returns the inertia's
+/// warnings.
+fn check_body_values(b: &Body, tol: Tolerance) -> Result<Vec<ModelWarning>, BuildError> {
+    let err = body_error;
     if b.mass.is_nan() || b.mass <= 0.0 {
         return Err(err(b, Some("mass"), ModelRule::Mass(b.mass)));
     }

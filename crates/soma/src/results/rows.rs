@@ -50,7 +50,11 @@ impl Rows {
     /// Start the streamed files in `dir` for `model` (joints `joints`, body order) and write
     /// their headers, but that of `contacts.csv`, which needs the contacts' names
     /// ([`Rows::contacts_header`]).
-    pub(crate) fn create(dir: &Path, model: &Model, joints: &[String]) -> Result<Rows, OutputError> {
+    pub(crate) fn create(
+        dir: &Path,
+        model: &Model,
+        joints: &[String],
+    ) -> Result<Rows, OutputError> {
         let n = 3 * model.len() + 3;
         let header = trajectory_header(model, joints);
         let capacity = header.len().max(64 * n);

@@ -188,7 +188,8 @@ fn pinned_root_prescribes_zero_translation() {
         "/../../examples/models/double-pendulum.toml"
     ))
     .unwrap();
-    let m = crate::io::model_file::parse_model(&text, crate::io::model_file::Syntax::Toml, None).unwrap();
+    let m = crate::io::model_file::parse_model(&text, crate::io::model_file::Syntax::Toml, None)
+        .unwrap();
     let mut r = Lcg(5);
     let mut ws = Workspace::new(&m);
     let dof = 3 * m.len() + 3;
