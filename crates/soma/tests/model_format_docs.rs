@@ -5,11 +5,8 @@
 use serde_json::{json, Value};
 use soma::io::model_file::{load_model, parse_model, Syntax};
 use soma::units;
-use std::path::{Path, PathBuf};
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use common::root;
 
 fn read(rel: &str) -> String {
     let p = root().join(rel);
@@ -33,175 +30,11 @@ fn schema() -> Value {
     serde_json::from_str(&read(SCHEMA)).expect("the schema is valid JSON")
 }
 
-// ---- A small checker for the subset of JSON Schema (draft 2020-12) that the schema uses. ----
+mod common;
 
-/// Keywords that only annotate.
-const ANNOTATIONS: [&str; 7] = [
-    "$schema",
-    "$id",
-    "$comment",
-    "$defs",
-    "title",
-    "description",
-    "default",
-];
-/// Keywords the checker evaluates.
-const ASSERTIONS: [&str; 13] = [
-    "$ref",
-    "type",
-    "enum",
-    "properties",
-    "required",
-    "additionalProperties",
-    "items",
-    "minItems",
-    "maxItems",
-    "oneOf",
-    "minimum",
-    "exclusiveMinimum",
-    "const",
-];
-
-fn type_matches(t: &str, v: &Value) -> bool {
-    match t {
-        "object" => v.is_object(),
-        "array" => v.is_array(),
-        "string" => v.is_string(),
-        "number" => v.is_number(),
-        // serde reads a usize only from an integer literal (not 1.0): stricter than the spec.
-        "integer" => v.is_i64() || v.is_u64(),
-        "boolean" => v.is_boolean(),
-        "null" => v.is_null(),
-        other => panic!("unknown type '{other}' in the schema"),
-    }
-}
-
-/// Validate `v` against `s` (a subschema of `root`); errors are pushed as "path: what".
-fn check(root: &Value, s: &Value, v: &Value, path: &str, errs: &mut Vec<String>) {
-    let Some(s) = s.as_object() else {
-        assert!(s.is_boolean(), "{path}: a schema is an object or a boolean");
-        if s == &Value::Bool(false) {
-            errs.push(format!("{path}: not allowed"));
-        }
-        return;
-    };
-    for k in s.keys() {
-        assert!(
-            ANNOTATIONS.contains(&k.as_str()) || ASSERTIONS.contains(&k.as_str()),
-            "the checker does not implement keyword '{k}'"
-        );
-    }
-    if let Some(r) = s.get("$ref") {
-        let r = r
-            .as_str()
-            .and_then(|r| r.strip_prefix('#'))
-            .expect("local $ref");
-        let target = root
-            .pointer(r)
-            .unwrap_or_else(|| panic!("$ref {r} not found"));
-        check(root, target, v, path, errs);
-    }
-    if let Some(t) = s.get("type") {
-        let ok = match t {
-            Value::String(t) => type_matches(t, v),
-            Value::Array(ts) => ts.iter().any(|t| type_matches(t.as_str().unwrap(), v)),
-            _ => panic!("bad type"),
-        };
-        if !ok {
-            errs.push(format!("{path}: {v} is not of type {t}"));
-            return;
-        }
-    }
-    if let Some(e) = s.get("enum") {
-        if !e.as_array().unwrap().contains(v) {
-            errs.push(format!("{path}: {v} is not one of {e}"));
-        }
-    }
-    if let Some(c) = s.get("const") {
-        if c != v {
-            errs.push(format!("{path}: {v} is not {c}"));
-        }
-    }
-    if let Some(x) = v.as_f64() {
-        if let Some(m) = s.get("minimum").and_then(Value::as_f64) {
-            if x < m {
-                errs.push(format!("{path}: {x} < {m}"));
-            }
-        }
-        if let Some(m) = s.get("exclusiveMinimum").and_then(Value::as_f64) {
-            if x <= m {
-                errs.push(format!("{path}: {x} <= {m}"));
-            }
-        }
-    }
-    if let Some(o) = v.as_object() {
-        let props = s.get("properties").and_then(Value::as_object);
-        for r in s
-            .get("required")
-            .and_then(Value::as_array)
-            .into_iter()
-            .flatten()
-        {
-            let r = r.as_str().unwrap();
-            if !o.contains_key(r) {
-                errs.push(format!("{path}: missing required key '{r}'"));
-            }
-        }
-        for (k, x) in o {
-            let p = format!("{path}/{k}");
-            match props.and_then(|p| p.get(k)) {
-                Some(ps) => check(root, ps, x, &p, errs),
-                None => {
-                    if let Some(a) = s.get("additionalProperties") {
-                        if a == &Value::Bool(false) {
-                            errs.push(format!("{path}: unknown key '{k}'"));
-                        } else {
-                            check(root, a, x, &p, errs);
-                        }
-                    }
-                }
-            }
-        }
-    }
-    if let Some(a) = v.as_array() {
-        if let Some(n) = s.get("minItems").and_then(Value::as_u64) {
-            if (a.len() as u64) < n {
-                errs.push(format!("{path}: {} items, fewer than {n}", a.len()));
-            }
-        }
-        if let Some(n) = s.get("maxItems").and_then(Value::as_u64) {
-            if (a.len() as u64) > n {
-                errs.push(format!("{path}: {} items, more than {n}", a.len()));
-            }
-        }
-        if let Some(is) = s.get("items") {
-            for (i, x) in a.iter().enumerate() {
-                check(root, is, x, &format!("{path}/{i}"), errs);
-            }
-        }
-    }
-    if let Some(alts) = s.get("oneOf").and_then(Value::as_array) {
-        let matching = alts
-            .iter()
-            .filter(|alt| {
-                let mut e = Vec::new();
-                check(root, alt, v, path, &mut e);
-                e.is_empty()
-            })
-            .count();
-        if matching != 1 {
-            errs.push(format!(
-                "{path}: matches {matching} of the oneOf alternatives, not exactly 1"
-            ));
-        }
-    }
-}
-
+/// Every way `v` fails docs/model.schema.json.
 fn validate(v: &Value) -> Vec<String> {
-    let s = schema();
-    let mut errs = Vec::new();
-    check(&s, &s, v, "", &mut errs);
-    errs
+    common::schema_errors(&schema(), v)
 }
 
 /// Every key of every object in `v` (the keys of `printed` included).
@@ -266,7 +99,7 @@ fn schema_is_json_schema_2020_12_in_the_checked_subset() {
         if let Some(o) = s.as_object() {
             for (k, x) in o {
                 assert!(
-                    ANNOTATIONS.contains(&k.as_str()) || ASSERTIONS.contains(&k.as_str()),
+                    common::schema_keyword_known(k),
                     "the checker does not implement keyword '{k}'"
                 );
                 match k.as_str() {
@@ -550,10 +383,10 @@ fn a_misspelled_key_in_the_toml_example_fails_both() {
     assert!(e.to_string().contains("unknown field `mass_centre`"), "{e}");
     let errs = validate(&toml_to_json(&text));
     assert!(
-        errs.iter().any(|e| e.contains("unknown key 'mass_centre'")),
+        errs.iter().any(|e| e.contains("unknown key `mass_centre`")),
         "{errs:?}"
     );
-    assert!(errs.iter().any(|e| e.contains("'mass_center'")), "{errs:?}");
+    assert!(errs.iter().any(|e| e.contains("`mass_center`")), "{errs:?}");
 
     let text = read(TOML_EXAMPLE).replace("[tolerance]", "[tolerances]");
     assert!(parse_model(&text, Syntax::Toml, None).is_err());

@@ -6,15 +6,12 @@
 use serde_json::Value;
 use soma::simulate::{parse_scenario, ScenarioError, BUILTIN_SCENARIOS};
 use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
 
 const DOC: &str = "docs/scenario-format.md";
 const SCHEMA: &str = "docs/scenario.schema.json";
 const SCENARIOS: &str = "data/scenarios";
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use common::root as repo;
 
 fn read(rel: &str) -> String {
     let p = repo().join(rel);
@@ -46,174 +43,11 @@ fn schema() -> Value {
     serde_json::from_str(&read(SCHEMA)).expect("the schema is JSON")
 }
 
-// ---- A checker for the part of JSON Schema 2020-12 that docs/scenario.schema.json uses. ----
+mod common;
 
-/// Keywords that annotate and assert nothing.
-const ANNOTATING: &[&str] = &["$schema", "$id", "$defs", "title", "description", "default"];
-
-/// Keywords the checker evaluates.
-const ASSERTING: &[&str] = &[
-    "$ref",
-    "type",
-    "enum",
-    "const",
-    "properties",
-    "required",
-    "additionalProperties",
-    "items",
-    "minItems",
-    "maxItems",
-    "minimum",
-    "exclusiveMinimum",
-    "oneOf",
-];
-
-/// Follow a local reference `#/a/b`.
-fn resolve<'a>(root: &'a Value, reference: &str) -> &'a Value {
-    let pointer = reference
-        .strip_prefix('#')
-        .unwrap_or_else(|| panic!("only local references are supported, not {reference}"));
-    root.pointer(pointer)
-        .unwrap_or_else(|| panic!("dangling reference {reference}"))
-}
-
-fn has_type(name: &str, v: &Value) -> bool {
-    match name {
-        "object" => v.is_object(),
-        "array" => v.is_array(),
-        "string" => v.is_string(),
-        "number" => v.is_number(),
-        "integer" => v.as_f64().is_some_and(|x| x.fract() == 0.0),
-        "boolean" => v.is_boolean(),
-        "null" => v.is_null(),
-        other => panic!("the schema names an unknown type '{other}'"),
-    }
-}
-
-/// Check `v` against the subschema `s` of `root`; each failure is pushed as "PATH: what".
-fn validate(root: &Value, s: &Value, v: &Value, at: &str, out: &mut Vec<String>) {
-    let s = match s {
-        Value::Bool(true) => return,
-        Value::Bool(false) => {
-            out.push(format!("{at}: not allowed"));
-            return;
-        }
-        Value::Object(s) => s,
-        other => panic!("a schema must be an object or a boolean, not {other}"),
-    };
-    for k in s.keys() {
-        assert!(
-            ANNOTATING.contains(&k.as_str()) || ASSERTING.contains(&k.as_str()),
-            "the checker does not know the keyword '{k}'"
-        );
-    }
-    let mut fail = |what: String| out.push(format!("{at}: {what}"));
-    if let Some(r) = s.get("$ref") {
-        let target = resolve(root, r.as_str().expect("$ref is a string"));
-        let mut inner = Vec::new();
-        validate(root, target, v, at, &mut inner);
-        inner.into_iter().for_each(&mut fail);
-    }
-    if let Some(t) = s.get("type") {
-        let ok = match t {
-            Value::String(name) => has_type(name, v),
-            Value::Array(names) => names.iter().any(|n| has_type(n.as_str().unwrap(), v)),
-            other => panic!("bad type {other}"),
-        };
-        if !ok {
-            fail(format!("expected type {t}, found {v}"));
-        }
-    }
-    if let Some(Value::Array(allowed)) = s.get("enum") {
-        if !allowed.contains(v) {
-            fail(format!(
-                "{v} is not one of {}",
-                Value::Array(allowed.clone())
-            ));
-        }
-    }
-    if let Some(c) = s.get("const") {
-        if c != v {
-            fail(format!("{v} is not {c}"));
-        }
-    }
-    if let Some(x) = v.as_f64() {
-        if let Some(m) = s.get("minimum").and_then(Value::as_f64) {
-            if x < m {
-                fail(format!("{x} is less than {m}"));
-            }
-        }
-        if let Some(m) = s.get("exclusiveMinimum").and_then(Value::as_f64) {
-            if x <= m {
-                fail(format!("{x} is not greater than {m}"));
-            }
-        }
-    }
-    if let Value::Array(items) = v {
-        if let Some(n) = s.get("minItems").and_then(Value::as_u64) {
-            if (items.len() as u64) < n {
-                fail(format!("{} items, fewer than {n}", items.len()));
-            }
-        }
-        if let Some(n) = s.get("maxItems").and_then(Value::as_u64) {
-            if (items.len() as u64) > n {
-                fail(format!("{} items, more than {n}", items.len()));
-            }
-        }
-        if let Some(item) = s.get("items") {
-            for (i, x) in items.iter().enumerate() {
-                validate(root, item, x, &format!("{at}[{i}]"), out);
-            }
-        }
-    }
-    if let Value::Object(map) = v {
-        if let Some(Value::Array(req)) = s.get("required") {
-            for r in req {
-                let r = r.as_str().unwrap();
-                if !map.contains_key(r) {
-                    out.push(format!("{at}: the key `{r}` is required"));
-                }
-            }
-        }
-        let props = s.get("properties").and_then(Value::as_object);
-        for (k, x) in map {
-            let here = if at.is_empty() {
-                k.clone()
-            } else {
-                format!("{at}.{k}")
-            };
-            match props.and_then(|p| p.get(k)) {
-                Some(p) => validate(root, p, x, &here, out),
-                None => match s.get("additionalProperties") {
-                    Some(Value::Bool(false)) => out.push(format!("{here}: unknown key")),
-                    Some(extra) => validate(root, extra, x, &here, out),
-                    None => {}
-                },
-            }
-        }
-    }
-    if let Some(Value::Array(alternatives)) = s.get("oneOf") {
-        let passing = alternatives
-            .iter()
-            .filter(|alt| {
-                let mut e = Vec::new();
-                validate(root, alt, v, at, &mut e);
-                e.is_empty()
-            })
-            .count();
-        if passing != 1 {
-            out.push(format!(
-                "{at}: matches {passing} of the {} alternatives of oneOf, not exactly 1",
-                alternatives.len()
-            ));
-        }
-    }
-}
-
+/// The schema's failures of `doc`, if any.
 fn check(doc: &Value) -> Result<(), Vec<String>> {
-    let root = schema();
-    let mut errs = Vec::new();
-    validate(&root, &root, doc, "", &mut errs);
+    let errs = common::schema_errors(&schema(), doc);
     if errs.is_empty() {
         Ok(())
     } else {
