@@ -12,6 +12,7 @@
 //! the replay test checks that these agree.
 
 use soma::anthropometry;
+use soma::anthropometry::geometric::measurement_file::{parse_measurements, MeasurementSyntax};
 use soma::anthropometry::geometric::yeadon::yeadon_model;
 use soma::io::import::bvh::{parse_bvh, Bvh};
 use soma::io::import::c3d::parse_c3d;
@@ -20,7 +21,6 @@ use soma::io::import::skeleton::SkeletonMapping;
 use soma::io::import::storage::{parse_storage, Storage};
 use soma::io::import::trc::parse_trc_bytes;
 use soma::io::import::{parse_motion, ImportOptions, MotionFormat};
-use soma::io::measurements::{parse_measurements, MeasurementSyntax};
 use soma::io::model_file::{parse_model, Syntax};
 use soma::model::Model;
 use soma::pose::parse_pose;

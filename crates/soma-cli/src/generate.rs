@@ -4,10 +4,10 @@
 //! file parses, reports and writes.
 
 use crate::CliError;
+use soma::anthropometry::geometric::measurement_file::load_measurements;
 use soma::anthropometry::geometric::yeadon::yeadon_model;
 use soma::anthropometry::scaling::Subject;
 use soma::anthropometry::tables::{generate, generated_toml, Sex, TableKind};
-use soma::io::measurements::load_measurements;
 use std::path::Path;
 
 /// The options of `soma generate`.

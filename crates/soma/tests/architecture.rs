@@ -16,7 +16,6 @@ const LAYERS: &[&str] = &[
     "topology",
     "signal",
     "model",
-    "anthropometry",
     "whole_body",
     "check",
     "kinematics",
@@ -26,6 +25,7 @@ const LAYERS: &[&str] = &[
     "inverse_motion",
     "simulate",
     "io",
+    "anthropometry",
     "results",
     "view",
 ];

@@ -147,7 +147,12 @@ fn printed_female_lumbar_is_rejected() {
         "inertia = [0.0546, 0.0334, 0.0534]",
         "inertia = [0.0546, 0.0334, 0.534]",
     );
-    let e = crate::io::model_file::parse_model(&text, Syntax::Toml, Some("f.toml")).unwrap_err();
+    let e = crate::io::model_file::parse_model(
+        &text,
+        crate::io::model_file::Syntax::Toml,
+        Some("f.toml"),
+    )
+    .unwrap_err();
     assert_eq!(e.body, Some(2));
     assert!(e.to_string().contains("triangle inequality"), "{e}");
 }

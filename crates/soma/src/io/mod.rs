@@ -9,7 +9,6 @@
 //!   and the TOML/JSON source map that finds the line of a key path.
 //! - [`model_file`]: the soma model file (TOML or JSON; docs/model-format.md), and the one rule
 //!   that resolves a model argument ([`model_file::load_named`]: a file or `builtin:NAME`).
-//! - [`measurements`]: the measurement file (Yeadon's 95 measurements; docs/measurements.md).
 //! - [`import`]: motions from OpenSim `.mot`/`.sto`, BVH and C3D markers
 //!   (docs/motion-import.md).
 
@@ -17,7 +16,6 @@ pub mod atomic;
 pub mod export;
 pub mod import;
 pub mod located;
-pub mod measurements;
 pub mod model_file;
 pub mod read;
 

@@ -1,7 +1,7 @@
 //! Yeadon's 95 body measurements (lengths, perimeters, widths, depths) of one person, in
 //! metres, the density sets, and the error of a measurement that is not usable. The file
 //! format (soma's TOML and the `yeadon` package's text, `docs/measurements.md`) is read by
-//! [`crate::io::measurements`].
+//! [`crate::anthropometry::geometric::measurement_file`].
 //!
 //! Every value is a positive finite number (checked when read); the geometric rules (stadia
 //! that can exist, lengths in order) are checked where the solids are made

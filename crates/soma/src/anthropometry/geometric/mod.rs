@@ -2,9 +2,12 @@
 //! measurements.
 //!
 //! - [`solids`]: Yeadon's stadium solid and semi-ellipsoid (mass, mass centre, inertia);
-//! - [`measurements`]: the measurement file (`docs/measurements.md`);
+//! - [`measurements`]: Yeadon's 95 measurements and their rules;
+//! - [`measurement_file`]: the measurement file (TOML or the yeadon package's text;
+//!   `docs/measurements.md`);
 //! - [`yeadon`]: Yeadon's (1990) 40-solid model from 95 measurements, as a soma model.
 
+pub mod measurement_file;
 pub mod measurements;
 pub mod solids;
 pub mod yeadon;

@@ -3,8 +3,8 @@
 
 use super::measurements::*;
 use super::yeadon::*;
+use crate::anthropometry::geometric::measurement_file::{parse_measurements, MeasurementSyntax};
 use crate::inertia::MassProperties;
-use crate::io::measurements::{parse_measurements, MeasurementSyntax};
 use crate::io::model_file::{parse_model, to_toml, Syntax};
 use crate::whole_body::WholeBody;
 use approx::assert_relative_eq;

@@ -18,10 +18,14 @@ use crate::units::UnitError;
 use std::path::Path;
 use thiserror::Error;
 
+mod builtin;
 mod parse;
 mod source;
 mod write;
 
+pub use builtin::{
+    builtin, builtin_names, load_builtin, Builtin, BuiltinError, BUILTINS, DEFAULT_MODEL,
+};
 pub use parse::parse_model;
 pub use source::{content_hash, load_named, load_named_with_source, ModelSource, BUILTIN_PREFIX};
 pub use write::to_toml;

@@ -1,8 +1,8 @@
 //! Where a model came from ([`ModelSource`], [`content_hash`]) and the one rule that resolves a
 //! model argument: a model file, or a built-in (`builtin:NAME`).
 
+use super::builtin::{builtin, builtin_names, Builtin};
 use super::{read_model, FileErrorKind, ModelFileError};
-use crate::anthropometry::{builtin, builtin_names};
 use crate::io::read::{resolve_source, ReadError, Source};
 use crate::model::Model;
 use std::path::Path;
@@ -31,7 +31,7 @@ pub struct ModelSource {
 
 impl ModelSource {
     /// The source of the built-in model `b`.
-    pub fn builtin(b: &crate::anthropometry::Builtin) -> ModelSource {
+    pub fn builtin(b: &Builtin) -> ModelSource {
         ModelSource {
             source: format!("{BUILTIN_PREFIX}{}", b.name),
             hash: content_hash(b.text.as_bytes()),

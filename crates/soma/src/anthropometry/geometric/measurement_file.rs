@@ -23,7 +23,7 @@ use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-pub use crate::anthropometry::geometric::measurements::FORMAT_TAG;
+pub use super::measurements::FORMAT_TAG;
 
 /// The syntax of a measurement file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
