@@ -1,5 +1,6 @@
-//! The run loop: integrate from the initial state to the end time, and hand a sample to the
-//! recorder at every output time.
+//! A run: integrate from the initial state to the end time by the chosen [`Method`], and hand
+//! a sample to the recorder at every output time (the driver loop and its steppers are in the
+//! engine's private `stepper` module, the samples in `sampler`).
 
 use super::integrator::{Dop853, Dopri5, EmbeddedPair, Tolerances};
 use super::record::Recorder;
@@ -20,8 +21,8 @@ pub enum Method {
     },
     /// Adaptive Dormand-Prince 5(4), dense output at the output times.
     Dopri5(Tolerances),
-    /// Adaptive Dormand-Prince 8(5,3) (Hairer, Nørsett & Wanner II.10), dense output (order 7) at the output
-    /// times.
+    /// Adaptive Dormand-Prince 8(5,3) "DOP853" (Hairer, Nørsett & Wanner II.10), dense output
+    /// (order 7) at the output times.
     Dop853(Tolerances),
     /// Semi-implicit Euler with linearly implicit damping and stiffness (MuJoCo's implicit
     /// scheme extended to the springs, limits and contacts), a fixed step, s.
@@ -29,9 +30,9 @@ pub enum Method {
         /// The step, s.
         step: f64,
     },
-    /// Semi-implicit Euler with step control: the
-    /// step follows an estimate of each step's local error in the speeds, within
-    /// [min_step, max_step]; one evaluation per step, no step redone.
+    /// Semi-implicit Euler with step control: the step follows an estimate of each step's
+    /// local error in the speeds, within [min_step, max_step]; one evaluation per step, no
+    /// step redone.
     SemiImplicitEulerAdaptive(Tolerances),
 }
 

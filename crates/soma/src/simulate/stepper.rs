@@ -206,7 +206,7 @@ impl Stepper for Fixed {
             (i + 1) as f64 * self.h0
         });
         self.i += 1;
-        if (i + 1) % self.per_out == 0 || last_step {
+        if (i + 1).is_multiple_of(self.per_out) || last_step {
             run.output(self.implicit && !last_step)?;
         }
         Ok(())
