@@ -418,7 +418,7 @@ impl<'a> System<'a> {
     }
 
     /// Energies of the state last evaluated by [`System::rhs`] (those of
-    /// [`crate::dynamics::energy`], the joints' springs and limits, and the contacts), J;
+    /// [`crate::dynamics::energy()`], the joints' springs and limits, and the contacts), J;
     /// `dissipated` and `balance` are left to the run loop.
     pub fn energy(&self) -> Result<EnergySample, DynamicsError> {
         let e = energy(self.model, &self.setup.gravity, &self.ws)?;
