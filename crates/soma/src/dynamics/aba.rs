@@ -9,6 +9,7 @@ use super::{DynamicsError, Forces};
 use crate::kinematics::Configuration;
 use crate::model::Model;
 use crate::model::RootJoint;
+use crate::spatial::Motion;
 use nalgebra::{Matrix3, Vector3, Vector6};
 
 /// The generalized accelerations ẏ (length 3N+3) at (q, y) under `forces`, into `ws.ydot`;
@@ -23,7 +24,7 @@ pub fn forward_dynamics_aba<'w>(
     validate(model, cfg, y, forces, ws)?;
     prepare(model, cfg, y, forces.external, ws);
     let (n, l) = (model.len(), model.layout());
-    init_articulated(ws, &[], 0.0, &Vector6::zeros());
+    init_articulated(ws, &[], 0.0, &Motion::zeros());
     // Inward: articulated inertias and bias forces.
     for i in (1..n).rev() {
         let b = &model.bodies()[i];

@@ -25,6 +25,7 @@ use super::workspace::{
 use super::{DynamicsError, Forces};
 use crate::kinematics::Configuration;
 use crate::model::{Model, RootJoint};
+use crate::spatial::Force;
 use nalgebra::{Const, DimMin, Matrix3, Matrix6, SMatrix, SVector, Vector3, Vector6};
 
 /// Linearly implicit damping terms for a velocity step of length `h`.
@@ -158,7 +159,7 @@ fn hybrid_core(
         if prescribed[i + 1] {
             let ia = ws.IA[i];
             let s_yd = rotation_about(&ws.p_O1Ok_0[i], &(ws.kin.S_0K[j] * yd_p(i)));
-            let pa: Vector6<f64> = ws.pA[i] + ia * (ws.c[i] + s_yd);
+            let pa: Force = ws.pA[i] + ia * (ws.c[i] + s_yd);
             ws.IA[j] += ia;
             ws.pA[j] += pa;
             continue;
@@ -239,7 +240,7 @@ fn hybrid_core(
             let p = ws.p_O1Ok_0[i];
             let s_0j = ws.kin.S_0K[j];
             ws.a[i] = ws.a[j] + ws.c[i] + rotation_about(&p, &(s_0j * ydd));
-            let f: Vector6<f64> = ws.IA[i] * ws.a[i] + ws.pA[i];
+            let f: Force = ws.IA[i] * ws.a[i] + ws.pA[i];
             let t = s_0j.transpose() * moment_about(&p, &f);
             for m in 0..3 {
                 ws.ydot[o + m] = ydd[m];

@@ -8,7 +8,6 @@ use super::workspace::{
 use super::{DynamicsError, Forces};
 use crate::kinematics::{check_vector, coordinate_names, Configuration};
 use crate::model::Model;
-use crate::spatial::cross_force;
 use nalgebra::Vector3;
 
 /// The generalized forces τ (length 3N+3, in the order of the speeds) that give the speed
@@ -45,7 +44,7 @@ pub fn inverse_dynamics<'w>(
             ws.a[i] = a0 + root_motion(&yd) + ws.c[i];
         }
         let h = ws.I[i] * ws.v[i];
-        ws.f[i] = ws.I[i] * ws.a[i] + cross_force(&ws.v[i], &h) - ws.f_ext[i];
+        ws.f[i] = ws.I[i] * ws.a[i] + ws.v[i].cross_force(&h) - ws.f_ext[i];
     }
     // Inward: each joint carries its subtree.
     for i in (0..n).rev() {

@@ -3,7 +3,7 @@
 use super::{DynamicsError, ExternalLoad, Forces, LoadFrame};
 use crate::kinematics::{check_vector, update_positions_unchecked, Configuration, Data};
 use crate::model::Model;
-use crate::spatial::{self, ang, join, lin, RigidInertia};
+use crate::spatial::{Force, Motion, RigidInertia};
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, SMatrix, Vector3, Vector6};
 
 /// 6 x 3 matrix: a spatial inertia times a spherical joint's motion subspace.
@@ -42,17 +42,17 @@ pub struct Workspace {
     /// Spatial inertia of each body about O1 in R.
     pub(crate) I: Vec<RigidInertia>,
     /// Spatial velocity, bias acceleration, acceleration and force of each body.
-    pub(crate) v: Vec<Vector6<f64>>,
-    pub(crate) c: Vec<Vector6<f64>>,
-    pub(crate) a: Vec<Vector6<f64>>,
-    pub(crate) f: Vec<Vector6<f64>>,
+    pub(crate) v: Vec<Motion>,
+    pub(crate) c: Vec<Motion>,
+    pub(crate) a: Vec<Motion>,
+    pub(crate) f: Vec<Force>,
     /// External spatial force on each body.
-    pub(crate) f_ext: Vec<Vector6<f64>>,
+    pub(crate) f_ext: Vec<Force>,
     /// Articulated-body quantities, in R about O1: the articulated inertia Iᴬ and bias force pᴬ
     /// of each body, and for each free joint (index 0 unused) Ũ = Iᴬᵀ S', D⁻¹ and u with the
     /// joint's motion subspace S' = [1; [p×]] in R components (see [`articulate_joint`]).
     pub(crate) IA: Vec<Matrix6<f64>>,
-    pub(crate) pA: Vec<Vector6<f64>>,
+    pub(crate) pA: Vec<Force>,
     pub(crate) U: Vec<Matrix6x3>,
     pub(crate) Dinv: Vec<Matrix3<f64>>,
     pub(crate) u: Vec<Vector3<f64>>,
@@ -82,13 +82,13 @@ impl Workspace {
             kin: Data::new(model),
             p_O1Ok_0: vec![Vector3::zeros(); n],
             I: vec![RigidInertia::new(0.0, &Vector3::zeros(), &Matrix3::zeros()); n],
-            v: vec![Vector6::zeros(); n],
-            c: vec![Vector6::zeros(); n],
-            a: vec![Vector6::zeros(); n],
-            f: vec![Vector6::zeros(); n],
-            f_ext: vec![Vector6::zeros(); n],
+            v: vec![Motion::zeros(); n],
+            c: vec![Motion::zeros(); n],
+            a: vec![Motion::zeros(); n],
+            f: vec![Force::zeros(); n],
+            f_ext: vec![Force::zeros(); n],
             IA: vec![Matrix6::zeros(); n],
-            pA: vec![Vector6::zeros(); n],
+            pA: vec![Force::zeros(); n],
             U: vec![Matrix6x3::zeros(); n],
             Dinv: vec![Matrix3::zeros(); n],
             u: vec![Vector3::zeros(); n],
@@ -201,20 +201,20 @@ pub(crate) fn prepare_spatial(
         let i_g = rotate_symmetric(&kin.S_0K[i], &b.I_Gk_K.matrix);
         ws.p_O1Ok_0[i] = kin.p_OOk_0[i] - p_oo1;
         ws.I[i] = RigidInertia::new(b.mass, &(kin.p_OGk_0[i] - p_oo1), &i_g);
-        ws.f_ext[i] = Vector6::zeros();
+        ws.f_ext[i] = Force::zeros();
         let w_hat = Vector3::from_column_slice(&y[layout.joint(b.number)]);
         let p = ws.p_O1Ok_0[i];
         if let Some(j) = b.parent_index() {
             let vj = rotation_about(&p, &(kin.S_0K[j] * w_hat));
             // The axes and Ok are fixed in Bj: Ṡ ŷ = v_j ×m (S ŷ).
-            ws.c[i] = spatial::cross_motion(&ws.v[j], &vj);
+            ws.c[i] = ws.v[j].cross(&vj);
             ws.v[i] = ws.v[j] + vj;
         } else {
             // About O1 itself: [ω1; v_O1], and Ṡ_root y = [0; v_O1 × ω1] (the reference
             // point is fixed in R, O1 moves from it).
             let v_o1 = Vector3::from_column_slice(&y[layout.root()]);
-            ws.v[i] = join(&w_hat, &v_o1);
-            ws.c[i] = join(&Vector3::zeros(), &v_o1.cross(&w_hat));
+            ws.v[i] = Motion::new(&w_hat, &v_o1);
+            ws.c[i] = Motion::new(&Vector3::zeros(), &v_o1.cross(&w_hat));
         }
     }
     for l in external {
@@ -225,7 +225,7 @@ pub(crate) fn prepare_spatial(
             LoadFrame::Body => (S * l.force, S * l.moment),
         };
         let p = ws.p_O1Ok_0[i] + S * l.p_OkP_K;
-        ws.f_ext[i] += spatial::force_at(&p, &f, &n);
+        ws.f_ext[i] += Force::at(&p, &f, &n);
     }
 }
 
@@ -242,34 +242,34 @@ fn rotate_symmetric(s: &Matrix3<f64>, i: &Matrix3<f64>) -> Matrix3<f64> {
 /// S ŷ = [w; p × w] with w = S_0J ŷ: the joint's motion subspace in R components is
 /// S' = [1; [p×]].
 #[inline]
-pub(crate) fn rotation_about(p: &Vector3<f64>, w: &Vector3<f64>) -> Vector6<f64> {
-    join(w, &p.cross(w))
+pub(crate) fn rotation_about(p: &Vector3<f64>, w: &Vector3<f64>) -> Motion {
+    Motion::new(w, &p.cross(w))
 }
 
 /// S'ᵀ f for S' = [1; [p×]]: the moment about the point `p` (from O1, R components, m) of the
 /// spatial force f = [n_O1; F] (R, about O1), n_O1 - p × F, N m, R components.
 #[inline]
-pub(crate) fn moment_about(p: &Vector3<f64>, f: &Vector6<f64>) -> Vector3<f64> {
-    ang(f) - p.cross(&lin(f))
+pub(crate) fn moment_about(p: &Vector3<f64>, f: &Force) -> Vector3<f64> {
+    f.angular() - p.cross(&f.linear())
 }
 
 /// S_root ẏ_root: the spatial motion (R, about O1) of the root's speeds or their rates
 /// `yd = [v_O1; ω_1]` (R components): `[ω_1; v_O1]` (the reference point is O1's position).
 #[inline]
-pub(crate) fn root_motion(yd: &Vector6<f64>) -> Vector6<f64> {
-    Vector6::new(yd[3], yd[4], yd[5], yd[0], yd[1], yd[2])
+pub(crate) fn root_motion(yd: &Vector6<f64>) -> Motion {
+    Motion(Vector6::new(yd[3], yd[4], yd[5], yd[0], yd[1], yd[2]))
 }
 
 /// S_rootᵀ f: the generalized forces of the root's speeds for a spatial force f = [n_O1; F]
 /// (R, about O1): `[F; n_O1]` (N, N m, R components).
 #[inline]
-pub(crate) fn root_force(f: &Vector6<f64>) -> Vector6<f64> {
+pub(crate) fn root_force(f: &Force) -> Vector6<f64> {
     Vector6::new(f[3], f[4], f[5], f[0], f[1], f[2])
 }
 
 /// The gravity load as a fictitious acceleration of R: `[0; -g]`.
-pub(crate) fn gravity_acceleration(g: &Vector3<f64>) -> Vector6<f64> {
-    join(&Vector3::zeros(), &(-g))
+pub(crate) fn gravity_acceleration(g: &Vector3<f64>) -> Motion {
+    Motion::new(&Vector3::zeros(), &(-g))
 }
 
 /// τ (or zero) for speed index l.
@@ -290,12 +290,12 @@ pub(crate) fn init_articulated(
     ws: &mut Workspace,
     body_damping: &[Matrix6<f64>],
     h: f64,
-    a_g: &Vector6<f64>,
+    a_g: &Motion,
 ) {
     for i in 0..ws.I.len() {
         let inertia = ws.I[i];
         let v = ws.v[i];
-        ws.pA[i] = spatial::cross_force(&v, &(inertia * v)) - ws.f_ext[i];
+        ws.pA[i] = v.cross_force(&(inertia * v)) - ws.f_ext[i];
         inertia.write_matrix(&mut ws.IA[i]);
         if let Some(b) = body_damping.get(i) {
             let ia = &mut ws.IA[i];
@@ -483,7 +483,7 @@ pub(crate) fn articulate_joint(
 /// ÿ = S_0Jᵀ ÿ' (rad/s^2, Bj's frame).
 pub(crate) fn joint_acceleration(ws: &mut Workspace, i: usize, j: usize) -> Vector3<f64> {
     let a_in = ws.a[j] + ws.c[i];
-    let yd = ws.Dinv[i] * (ws.u[i] - ws.U[i].transpose() * a_in);
+    let yd = ws.Dinv[i] * (ws.u[i] - ws.U[i].transpose() * a_in.0);
     ws.a[i] = a_in + rotation_about(&ws.p_O1Ok_0[i], &yd);
     ws.kin.S_0K[j].transpose() * yd
 }
@@ -494,7 +494,7 @@ pub(crate) fn joint_acceleration(ws: &mut Workspace, i: usize, j: usize) -> Vect
 /// and c_1), with S_root = [[0, 1], [1, 0]] (translation of O1 in R, then rotation of B1 about
 /// O1, the reference point): D = [[Iᴬ_FF, Iᴬ_Fn], [Iᴬ_nF, Iᴬ_nn]] by blocks of Iᴬ = [[Iᴬ_nn,
 /// Iᴬ_nF], [Iᴬ_Fn, Iᴬ_FF]] (moment rows first).
-pub(crate) fn root_system(ws: &Workspace, a0: &Vector6<f64>) -> (Matrix6<f64>, Vector6<f64>) {
+pub(crate) fn root_system(ws: &Workspace, a0: &Motion) -> (Matrix6<f64>, Vector6<f64>) {
     let ia = &ws.IA[0];
     let mut d = Matrix6::zeros();
     for r in 0..6 {
@@ -502,6 +502,6 @@ pub(crate) fn root_system(ws: &Workspace, a0: &Vector6<f64>) -> (Matrix6<f64>, V
             d[(r, c)] = ia[((r + 3) % 6, (c + 3) % 6)];
         }
     }
-    let rhs = -root_force(&(ws.pA[0] + ia * a0));
+    let rhs = -root_force(&(ws.pA[0] + Force(ia * a0.0)));
     (d, rhs)
 }
