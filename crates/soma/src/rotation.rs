@@ -50,9 +50,6 @@
 //! and a [`Singularity`] record for reporting. Simulations should integrate rotations
 //! (quaternions or matrices) and only report angles.
 
-use std::fmt;
-use std::str::FromStr;
-
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
