@@ -17,29 +17,54 @@ use thiserror::Error;
 pub enum InertiaError {
     /// An entry is NaN or infinite.
     #[error("inertia entry I{row}{col} is not a finite number ({value})")]
-    NotFinite { row: usize, col: usize, value: f64 },
+    NotFinite {
+        /// Row of the entry (1-based).
+        row: usize,
+        /// Column of the entry (1-based).
+        col: usize,
+        /// The entry.
+        value: f64,
+    },
     /// The matrix is not symmetric beyond the tolerance.
     #[error("inertia matrix is not symmetric: I{row}{col} = {a} but I{col}{row} = {b} (rule: I_ij = I_ji, Huston 10.13)")]
     NotSymmetric {
+        /// Row of the first entry (1-based).
         row: usize,
+        /// Column of the first entry (1-based).
         col: usize,
+        /// I_row,col.
         a: f64,
+        /// I_col,row.
         b: f64,
     },
     /// A principal moment is negative beyond the tolerance.
     #[error("inertia is not positive semi-definite: principal moment {moment} < 0 (rule: every moment of inertia is >= 0, Huston 10.21)")]
-    NotPositive { moment: f64 },
+    NotPositive {
+        /// The negative principal moment.
+        moment: f64,
+    },
     /// The triangle inequality on the principal moments fails beyond the tolerance.
     #[error("inertia violates the triangle inequality: I1 + I2 = {sum} < I3 = {largest} (rule: each principal moment is at most the sum of the other two)")]
-    Triangle { sum: f64, largest: f64 },
+    Triangle {
+        /// The sum of the two smaller principal moments.
+        sum: f64,
+        /// The largest principal moment.
+        largest: f64,
+    },
     /// Finite entries so large that the principal moments overflow double precision.
     #[error(
         "the principal moments are not finite: entries up to {scale:e} overflow double precision"
     )]
-    Overflow { scale: f64 },
+    Overflow {
+        /// The largest entry's magnitude.
+        scale: f64,
+    },
     /// A mass is negative, zero where it must be positive, or not finite.
     #[error("mass {mass} is not a positive finite number")]
-    BadMass { mass: f64 },
+    BadMass {
+        /// The mass given.
+        mass: f64,
+    },
 }
 
 /// A finding of [`Inertia::check`] that is within the rounding tolerance: the matrix is
@@ -48,15 +73,29 @@ pub enum InertiaError {
 pub enum InertiaWarning {
     /// Asymmetry within tolerance; the matrix is used symmetrised.
     Asymmetric {
+        /// Row of the first entry (1-based).
         row: usize,
+        /// Column of the first entry (1-based).
         col: usize,
+        /// I_row,col.
         a: f64,
+        /// I_col,row.
         b: f64,
     },
     /// A principal moment is zero or slightly negative within tolerance (a particle, a slender rod).
-    Degenerate { moment: f64 },
+    Degenerate {
+        /// The principal moment.
+        moment: f64,
+    },
     /// The triangle inequality fails, but by less than the rounding of the data.
-    Triangle { sum: f64, largest: f64, excess: f64 },
+    Triangle {
+        /// The sum of the two smaller principal moments.
+        sum: f64,
+        /// The largest principal moment.
+        largest: f64,
+        /// How much the largest exceeds the sum.
+        excess: f64,
+    },
 }
 
 impl std::fmt::Display for InertiaWarning {

@@ -19,22 +19,39 @@ pub enum TopologyError {
     /// L(K) names a body that does not exist.
     #[error("body {body}: its lower body {lower} does not exist (the bodies are 1..={count}, and 0 is the inertial frame R)")]
     UnknownLower {
+        /// The body K.
         body: usize,
+        /// Its lower body L(K).
         lower: usize,
+        /// The number of bodies N.
         count: usize,
     },
     /// L(K) = K.
     #[error("body {body} is its own lower body (rule: L(K) < K)")]
-    SelfLoop { body: usize },
+    SelfLoop {
+        /// The body K.
+        body: usize,
+    },
     /// Following L from K comes back to K.
     #[error("bodies {} form a cycle (rule: L(K) < K, so every chain of lower bodies ends at R)", fmt_cycle(.cycle))]
-    Cycle { cycle: Vec<usize> },
+    Cycle {
+        /// The bodies of the cycle, in the order L leads through them.
+        cycle: Vec<usize>,
+    },
     /// L(K) > K but without a cycle: the tree is valid but not numbered by Huston's rule.
     #[error("body {body}: its lower body {lower} is not lower-numbered (rule: L(K) < K; renumber the bodies outward from body 1)")]
-    NotLowerNumbered { body: usize, lower: usize },
+    NotLowerNumbered {
+        /// The body K.
+        body: usize,
+        /// Its lower body L(K) > K.
+        lower: usize,
+    },
     /// Body 1 must be the reference body, attached to R.
     #[error("body 1 must have the inertial frame R (0) as its lower body, not {lower}")]
-    FirstNotRoot { lower: usize },
+    FirstNotRoot {
+        /// Body 1's lower body as given.
+        lower: usize,
+    },
 }
 
 fn fmt_cycle(c: &[usize]) -> String {
