@@ -72,7 +72,7 @@ pub struct AngleLimits {
     pub upper: [f64; 3],
     /// Stiffness beyond a limit, N m/rad.
     pub stiffness: f64,
-    /// Damping beyond a limit, N m s/rad, in full from [`LIMIT_DAMPING_DEPTH`] past it (it
+    /// Damping beyond a limit, N m s/rad, in full from `LIMIT_DAMPING_DEPTH` past it (it
     /// grows in from zero over that penetration).
     pub damping: f64,
     /// The order of the rotations (a Tait-Bryan sequence; `XYZ`, Huston's, by default).

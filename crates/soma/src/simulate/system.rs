@@ -364,7 +364,7 @@ impl<'a> System<'a> {
     /// implicit velocity step of length h, y⁺ = y + h a: the damping of the joints (viscous,
     /// friction, limits) and of the ground contacts (normal damping, friction), and their
     /// stiffness (springs, limits, the contacts' normal stiffness), are taken at the end of the
-    /// step, linearized ([`crate::dynamics::hybrid_dynamics_aba`] with [`ImplicitDamping`]
+    /// step, linearized ([`crate::dynamics::hybrid_dynamics_aba`] with [`crate::dynamics::ImplicitDamping`]
     /// holding C + h K).
     /// Only the ẏ part of `dx` is written (the step turns the orientations itself from the
     /// speeds at its end). Allocates nothing.

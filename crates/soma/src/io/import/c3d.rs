@@ -392,7 +392,7 @@ fn check_layout(bytes: &[u8], file: &str) -> Result<(), ImportError> {
 /// section at block 2 or later, the data section after it and in the file, every frame the
 /// header announces present, the analog layout consistent), so that the `c3dio` parser never
 /// sizes a table from a count the file does not back; the parser then runs under
-/// [`super::catch_quietly`], so that a fault it panics on is an error and its panic text never
+/// `catch_quietly`, so that a fault it panics on is an error and its panic text never
 /// reaches the user.
 pub fn parse_c3d(bytes: &[u8], file: &str) -> Result<Markers, ImportError> {
     check_layout(bytes, file)?;
