@@ -2,11 +2,11 @@
 
 use crate::CliError;
 use soma::results::{row_size, summary_text, OutputFolder, RunInfo, RunStatus, MAX_DIGITS};
-use soma::view::ResultPlots;
 use soma::simulate::{
     estimate_work, load_scenario, run, Method, Outcome, WorkLimits, BUILTIN_SCENARIOS,
     DEFAULT_SCENARIO,
 };
+use soma::view::ResultPlots;
 use std::io::IsTerminal;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};

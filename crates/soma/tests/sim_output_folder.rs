@@ -5,11 +5,9 @@
 use nalgebra::Vector3;
 use soma::anthropometry::load_builtin;
 use soma::model::Model;
-use soma::results::{
-    OutputError, OutputFolder, RunInfo, RunStatus, FILES, LOCK_FILE, PLOT_POINTS,
-};
-use soma::view::ResultPlots;
+use soma::results::{OutputError, OutputFolder, RunInfo, RunStatus, FILES, LOCK_FILE, PLOT_POINTS};
 use soma::simulate::{ContactSample, EnergySample, Recorder, Sample};
+use soma::view::ResultPlots;
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -432,7 +430,8 @@ fn files_appear_only_on_finish() {
     // Rows are streamed: the partial trajectory already holds the header and the rows.
     let partial = fs::read_to_string(dir.join("trajectory.csv.partial")).unwrap_or_default();
     assert!(partial.lines().count() <= 51);
-    out.finish(RunStatus::Completed, &ResultPlots).expect("finished");
+    out.finish(RunStatus::Completed, &ResultPlots)
+        .expect("finished");
     let after = names_in(&dir);
     assert!(after.iter().all(|f| !f.ends_with(".partial")), "{after:?}");
     assert_eq!(after.len(), FILES.len());
@@ -456,7 +455,8 @@ fn a_process_that_dies_leaves_only_partial_files() {
     // The partial file now is the new run's own.
     let partial = fs::read_to_string(dir.join("trajectory.csv.partial")).expect("the new one");
     assert!(!partial.contains("0.0,1"), "{partial}");
-    out.finish(RunStatus::Completed, &ResultPlots).expect("finished");
+    out.finish(RunStatus::Completed, &ResultPlots)
+        .expect("finished");
     assert!(!dir.join(LOCK_FILE).exists());
 
     // A new run in the same folder clears them, and an earlier run's final files too.
@@ -465,7 +465,9 @@ fn a_process_that_dies_leaves_only_partial_files() {
     assert!(!dir.join("summary.json").exists(), "no stale summary");
     assert!(!dir.join("trajectory.csv").exists(), "no stale trajectory");
     record_n(&mut out, 3 * m.len() + 3, 3);
-    let s = out.finish(RunStatus::Completed, &ResultPlots).expect("finished");
+    let s = out
+        .finish(RunStatus::Completed, &ResultPlots)
+        .expect("finished");
     assert_eq!(s.samples, 3);
     let (_, rows) = read_csv(&dir.join("trajectory.csv"));
     assert_eq!(rows.len(), 3);
@@ -575,7 +577,9 @@ fn samples_that_do_not_fit_are_refused_without_writing() {
     let mut o = synthetic(n, 2);
     o.driver.clear();
     out.record(&sample(&o)).expect("no drivers");
-    let s = out.finish(RunStatus::Completed, &ResultPlots).expect("finished");
+    let s = out
+        .finish(RunStatus::Completed, &ResultPlots)
+        .expect("finished");
     assert_eq!(s.samples, 3);
     let (_, rows) = read_csv(&dir.join("joint_moments.csv"));
     assert_eq!(rows.len(), 3, "the refused samples wrote nothing");

@@ -232,7 +232,10 @@ mod tests {
         let missing = d.join("no/such/f.txt");
         let e = write_atomic(&missing, b"x").unwrap_err();
         assert!(matches!(&e, AtomicError::Io { path, action: "write", .. } if *path == missing));
-        assert!(std::error::Error::source(&e).is_some(), "the io::Error is kept");
+        assert!(
+            std::error::Error::source(&e).is_some(),
+            "the io::Error is kept"
+        );
         let e = write_atomic_in_existing_folder(&missing, b"x").unwrap_err();
         assert!(matches!(e, AtomicError::NoFolder { .. }), "{e}");
         write_atomic(&d.join("file"), b"x").unwrap();

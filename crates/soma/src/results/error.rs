@@ -93,7 +93,11 @@ impl From<AtomicError> for OutputError {
 }
 
 /// An I/O error on `path` while doing `action`.
-pub(crate) fn io_err(path: &std::path::Path, action: &'static str, source: io::Error) -> OutputError {
+pub(crate) fn io_err(
+    path: &std::path::Path,
+    action: &'static str,
+    source: io::Error,
+) -> OutputError {
     OutputError::Io {
         path: path.to_path_buf(),
         action,

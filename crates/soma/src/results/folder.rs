@@ -6,7 +6,6 @@ use super::envelope::{Envelope, Plots};
 use super::error::{io_err, OutputError};
 use super::layout::{FILES, MAX_DIGITS, MOT_BODY};
 use super::lock::{Cleanup, FolderLock};
-use super::mot::assemble_mot;
 use super::plot::PlotRenderer;
 use super::rows::{write_whole, Rows};
 use super::stats::{relative_drift, Stats};
@@ -184,32 +183,14 @@ impl OutputFolder {
         let OutputFolder {
             dir,
             info,
-            n,
             joints,
-            mut rows,
+            rows,
             stats,
             plots: series,
             mut cleanup,
             ..
         } = self;
-        if stats.samples == 0 {
-            // No sample named the contacts: a header without them.
-            rows.contacts_header(&[])?;
-        }
-        let samples = stats.samples;
-        let Rows {
-            trajectory,
-            mot_body,
-            joint_moments,
-            contacts,
-            energy,
-            momentum,
-            ..
-        } = rows;
-        for s in [trajectory, joint_moments, contacts, energy, momentum] {
-            s.commit()?;
-        }
-        assemble_mot(&dir, mot_body, &info, samples, n + 1)?;
+        rows.finish(&dir, &info, stats.samples)?;
         let summary = stats.into_summary(info, status, &joints);
         write_plots_and_summaries(&dir, plots, &series, &summary)?;
         cleanup.done = true;

@@ -7,7 +7,6 @@ use std::fs::{self, File, OpenOptions};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
-
 /// The exclusive lock of a folder being written: an advisory lock on [`LOCK_FILE`], which
 /// holds the process id. Dropping it removes the file (while still locked), then unlocks.
 pub(crate) struct FolderLock {

@@ -6,7 +6,9 @@ use super::layout::{
     contacts_header, joint_moments_header, mot_columns, trajectory_header, ENERGY_HEADER,
     MOMENTUM_HEADER, MOT_BODY,
 };
+use super::mot::assemble_mot;
 use super::stats::relative_drift;
+use super::summary::RunInfo;
 use crate::io::atomic::Stream;
 use crate::model::{to_opensim, Model};
 use crate::simulate::Sample;
@@ -50,7 +52,11 @@ impl Rows {
     /// Start the streamed files in `dir` for `model` (joints `joints`, body order) and write
     /// their headers, but that of `contacts.csv`, which needs the contacts' names
     /// ([`Rows::contacts_header`]).
-    pub(crate) fn create(dir: &Path, model: &Model, joints: &[String]) -> Result<Rows, OutputError> {
+    pub(crate) fn create(
+        dir: &Path,
+        model: &Model,
+        joints: &[String],
+    ) -> Result<Rows, OutputError> {
         let n = 3 * model.len() + 3;
         let header = trajectory_header(model, joints);
         let capacity = header.len().max(64 * n);
@@ -82,6 +88,30 @@ impl Rows {
     /// Write the header of `contacts.csv` for the contacts named `names`.
     pub(crate) fn contacts_header(&mut self, names: &[String]) -> Result<(), OutputError> {
         Ok(self.contacts.write(contacts_header(names).as_bytes())?)
+    }
+
+    /// Rename the streamed files to their final names and assemble `trajectory.mot` of
+    /// `samples` rows (run `info`).
+    pub(crate) fn finish(
+        mut self,
+        dir: &Path,
+        info: &RunInfo,
+        samples: u64,
+    ) -> Result<(), OutputError> {
+        if samples == 0 {
+            // No sample named the contacts: a header without them.
+            self.contacts_header(&[])?;
+        }
+        for s in [
+            self.trajectory,
+            self.joint_moments,
+            self.contacts,
+            self.energy,
+            self.momentum,
+        ] {
+            s.commit()?;
+        }
+        assemble_mot(dir, self.mot_body, info, samples, self.n + 1)
     }
 
     /// Write the sample's row of every streamed file; `e0` is the run's initial total energy.

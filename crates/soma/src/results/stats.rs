@@ -118,7 +118,12 @@ impl Stats {
 
     /// The summary of the run `info`, which ended as `status`, of the model whose joints are
     /// `joints` (body order).
-    pub(crate) fn into_summary(self, info: RunInfo, status: RunStatus, joints: &[String]) -> Summary {
+    pub(crate) fn into_summary(
+        self,
+        info: RunInfo,
+        status: RunStatus,
+        joints: &[String],
+    ) -> Summary {
         Summary {
             format: FORMAT.to_string(),
             run: info,

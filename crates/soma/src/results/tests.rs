@@ -71,7 +71,9 @@ fn disk_full_removes_the_partial_files() {
     assert!(err.to_string().contains("trajectory.csv.partial"), "{err}");
     let again = record_rest(&mut out, &m, 1).expect_err("broken");
     assert!(matches!(again, OutputError::Incomplete { .. }), "{again}");
-    let end = out.finish(RunStatus::Completed, &NoPlots).expect_err("incomplete");
+    let end = out
+        .finish(RunStatus::Completed, &NoPlots)
+        .expect_err("incomplete");
     assert!(
         end.to_string().contains("the partial files are removed"),
         "{end}"
@@ -115,14 +117,17 @@ fn a_second_run_into_a_locked_folder_is_refused() {
         "{text}"
     );
     // The refused run touched nothing of the first one.
-    let s = first.finish(RunStatus::Completed, &NoPlots).expect("finished");
+    let s = first
+        .finish(RunStatus::Completed, &NoPlots)
+        .expect("finished");
     assert_eq!(s.samples, 4);
     let rows = fs::read_to_string(dir.join("trajectory.csv")).expect("csv");
     assert_eq!(rows.lines().count(), 5);
     assert!(!dir.join(LOCK_FILE).exists(), "the lock file is removed");
     // Unlocked: the next run may write.
     let next = OutputFolder::create(&dir, &m, &RunInfo::default()).expect("unlocked");
-    next.finish(RunStatus::Completed, &NoPlots).expect("finished");
+    next.finish(RunStatus::Completed, &NoPlots)
+        .expect("finished");
     let _ = fs::remove_dir_all(&dir);
 }
 
@@ -249,8 +254,8 @@ fn the_size_estimate_follows_the_files_written() {
         };
         let row = row_size(&sc.model, sc.setup.contacts.len(), None);
         let e = crate::simulate::estimate_work(&settings, row);
-        let dir = std::env::temp_dir()
-            .join(format!("soma-work-estimate-{name}-{}", std::process::id()));
+        let dir =
+            std::env::temp_dir().join(format!("soma-work-estimate-{name}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         let mut out = OutputFolder::create(&dir, &sc.model, &RunInfo::default()).unwrap();
         crate::simulate::run(

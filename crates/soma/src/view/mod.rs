@@ -5,8 +5,8 @@
 //! [`Motion`] of a [`Model`] (a pose is a motion of one frame), through its [`Scene`]: each
 //! body's ellipsoid of equal inertia and the sticks of a stick figure at each frame.
 
-pub mod glyph_backend;
 pub mod chart;
+pub mod glyph_backend;
 pub mod html;
 pub mod plot;
 pub mod raster;
@@ -19,8 +19,8 @@ pub use result_plots::ResultPlots;
 pub use scene::{equal_inertia_ellipsoid, Ellipsoid, Frame, Scene, SceneBody};
 
 use crate::model::Model;
-use crate::results::ReadError;
 use crate::motion::Motion;
+use crate::results::ReadError;
 use std::path::PathBuf;
 use thiserror::Error;
 
