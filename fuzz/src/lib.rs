@@ -21,10 +21,10 @@ use soma::io::import::skeleton::SkeletonMapping;
 use soma::io::import::storage::{parse_storage, Storage};
 use soma::io::import::trc::parse_trc_bytes;
 use soma::io::import::{parse_motion, ImportOptions, MotionFormat};
+use soma::io::pose_file::parse_pose;
+use soma::io::scenario::parse_scenario;
 use soma::model::file::{parse_model, Syntax};
 use soma::model::Model;
-use soma::pose::parse_pose;
-use soma::simulate::parse_scenario;
 use std::hint::black_box;
 use std::sync::OnceLock;
 

@@ -10,9 +10,9 @@ use soma::io::import::bvh::BvhAxes;
 use soma::io::import::c3d::load_c3d;
 use soma::io::import::trc::load_trc;
 use soma::io::import::{load_motion, ImportOptions, MotionFormat};
+use soma::io::scenario::load_scenario;
 use soma::model::Model;
 use soma::motion::Motion;
-use soma::simulate::load_scenario;
 use std::fmt::Write as _;
 use std::path::Path;
 

@@ -12,8 +12,8 @@ mod view;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use soma::anthropometry::{self, DEFAULT_MODEL};
+use soma::io::pose_file::load_pose;
 use soma::model::Model;
-use soma::pose::load_pose;
 use soma::units::UnitSystem;
 use std::io::Write;
 use std::path::Path;
@@ -372,7 +372,7 @@ fn run(command: Command) -> Result<(String, u8), CliError> {
             let r = simulate::simulate(
                 scenario
                     .as_deref()
-                    .unwrap_or(soma::simulate::DEFAULT_SCENARIO),
+                    .unwrap_or(soma::io::scenario::DEFAULT_SCENARIO),
                 Path::new(&out),
                 duration,
                 simulate::Limits {

@@ -1,11 +1,9 @@
 //! `soma simulate`: run a scenario (a file or a built-in) and write its results folder.
 
 use crate::CliError;
+use soma::io::scenario::{load_scenario, BUILTIN_SCENARIOS, DEFAULT_SCENARIO};
 use soma::simulate::output::{summary_text, OutputFolder, RunInfo, RunStatus, MAX_DIGITS};
-use soma::simulate::{
-    estimate_work, load_scenario, run, Method, Outcome, WorkLimits, BUILTIN_SCENARIOS,
-    DEFAULT_SCENARIO,
-};
+use soma::simulate::{estimate_work, run, Method, Outcome, WorkLimits};
 use std::io::IsTerminal;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};

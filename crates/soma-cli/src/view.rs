@@ -6,10 +6,10 @@
 use crate::export::write_atomically;
 use crate::CliError;
 use soma::anthropometry::DEFAULT_MODEL;
+use soma::io::pose_file::load_pose;
 use soma::kinematics::Configuration;
 use soma::model::Model;
 use soma::motion::Motion;
-use soma::pose::load_pose;
 use soma::view::plot::{plot_png, plot_svg, Quantity, QUANTITIES};
 use soma::view::{
     read_results, view_html, view_png, HtmlOptions, PngOptions, Style, ViewDirection,

@@ -21,8 +21,8 @@ impl Lcg {
 }
 
 /// A built-in scenario by name and its initial speeds (zero where the scenario gives none).
-pub(crate) fn builtin_scenario(name: &str) -> (crate::simulate::Scenario, Vec<f64>) {
-    let sc = crate::simulate::load_scenario(name).unwrap();
+pub(crate) fn builtin_scenario(name: &str) -> (crate::io::scenario::Scenario, Vec<f64>) {
+    let sc = crate::io::scenario::load_scenario(name).unwrap();
     let y0 = sc
         .initial
         .speeds

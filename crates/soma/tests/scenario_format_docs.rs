@@ -1,10 +1,10 @@
 //! The scenario format documentation (`docs/scenario-format.md`, `docs/scenario.schema.json`)
-//! against the reader (`soma::simulate::parse_scenario`): the built-in scenarios load and satisfy
+//! against the reader (`soma::io::scenario::parse_scenario`): the built-in scenarios load and satisfy
 //! the schema, the page names every key and quotes a built-in in full, and what the reader
 //! rejects the page says it rejects.
 
 use serde_json::Value;
-use soma::simulate::{parse_scenario, ScenarioError, BUILTIN_SCENARIOS};
+use soma::io::scenario::{parse_scenario, ScenarioError, BUILTIN_SCENARIOS};
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
@@ -434,7 +434,7 @@ fn unknown_keys_are_rejected_by_the_reader_and_the_schema() {
     for text in &cases {
         let e = parse(text).expect_err(text);
         assert!(
-            e.message.contains("unknown field"),
+            e.kind.to_string().contains("unknown field"),
             "{text}: the reader says {e}"
         );
         assert!(e.line.is_some(), "{text}: no line in {e}");

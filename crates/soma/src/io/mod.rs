@@ -88,3 +88,7 @@ mod field_tests {
         assert_eq!(tsv_text_field("a,\"b\" c"), "a,\"b\" c");
     }
 }
+
+// Pose and scenario formats (issue 15: out of the engine).
+pub mod pose_file;
+pub mod scenario;

@@ -1,4 +1,5 @@
-//! Simulations of gross human motion: scenarios, integrators, drivers, contact, results.
+//! Simulations of gross human motion: integrators, drivers, contact, results (scenario files are
+//! read by [`crate::io::scenario`]).
 
 pub mod contact;
 pub mod dop853;
@@ -7,7 +8,6 @@ pub mod integrate;
 pub mod output;
 pub mod record;
 pub mod run;
-pub mod scenario;
 mod sci;
 pub mod semi_implicit;
 pub mod system;
@@ -15,9 +15,6 @@ pub mod work;
 
 pub use record::{ContactSample, EnergySample, Memory, Recorder, Sample};
 pub use run::{run, Method, Outcome, RunSettings};
-pub use scenario::{
-    load_scenario, parse_scenario, Scenario, ScenarioError, BUILTIN_SCENARIOS, DEFAULT_SCENARIO,
-};
 pub use system::{Driver, Setup, SimError, System, TimedLoad, MAX_SPEED};
 pub use work::{estimate_work, WorkError, WorkEstimate, WorkLimits};
 

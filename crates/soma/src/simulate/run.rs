@@ -715,8 +715,8 @@ pub fn run<R: Recorder>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::io::scenario::BUILTIN_SCENARIOS;
     use crate::simulate::record::Memory;
-    use crate::simulate::scenario::BUILTIN_SCENARIOS;
 
     /// Memory that asks for the speed rates or not.
     struct Asking(Memory, bool);

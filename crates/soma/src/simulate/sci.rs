@@ -201,7 +201,8 @@ fn fallback_fixed(out: &mut Vec<u8>, t: f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::simulate::{run, Recorder, RunSettings, Sample, BUILTIN_SCENARIOS};
+    use crate::io::scenario::BUILTIN_SCENARIOS;
+    use crate::simulate::{run, Recorder, RunSettings, Sample};
     use crate::test_util::Lcg;
     use std::fmt::Write as _;
     use std::sync::atomic::AtomicBool;

@@ -7,6 +7,7 @@ use super::integrate::Tolerances;
 use super::*;
 use crate::anthropometry::load_builtin;
 use crate::dynamics::JointProperties;
+use crate::io::scenario::load_scenario;
 use crate::kinematics::Configuration;
 use crate::model::Model;
 use nalgebra::Vector3;
