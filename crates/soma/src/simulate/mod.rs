@@ -1,5 +1,5 @@
 //! Simulations of gross human motion: integrators, drivers, contact, results (scenario files are
-//! read by [`crate::io::scenario`]).
+//! read by `io::scenario`, above the engine).
 
 pub mod contact;
 pub mod dop853;
