@@ -2,7 +2,7 @@
 //! keyed sections, in TOML (from the parser's spans) and JSON (found in the text).
 
 use super::raw::{Entries, RawPose};
-use crate::model::file::LineIndex;
+use crate::io::located::SourceMap;
 use serde::de::IgnoredAny;
 use serde::Deserialize;
 use std::collections::{BTreeMap, HashMap};
@@ -49,7 +49,7 @@ pub(super) fn toml_lines(text: &str) -> Lines {
         joint_moments: SpanMap,
     }
     let mut lines = Lines::default();
-    let index = LineIndex::new(text);
+    let index = SourceMap::lines(text);
     if let Ok(top) = toml::from_str::<SpanMap>(text) {
         lines.top = top
             .iter()
@@ -93,7 +93,7 @@ fn json_key(text: &str, key: &str, from: usize) -> Option<usize> {
 /// JSON has no spans in serde: find the keys in the text (exact spelling, no escapes).
 pub(super) fn json_lines(text: &str, raw: &RawPose) -> Lines {
     let mut lines = Lines::default();
-    let index = LineIndex::new(text);
+    let index = SourceMap::lines(text);
     for k in [
         "format",
         "units",

@@ -30,8 +30,8 @@ mod build;
 mod lines;
 mod raw;
 
-use crate::model::file::Syntax;
-use crate::model::file::{col_of, line_of};
+use crate::io::located::{column_of as col_of, line_of};
+use crate::io::model_file::Syntax;
 use crate::model::Model;
 use crate::pose::{Pose, PostureError};
 use crate::units::UnitError;

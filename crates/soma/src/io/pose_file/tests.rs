@@ -6,7 +6,7 @@ use nalgebra::Vector3;
 use std::f64::consts::PI;
 
 fn male() -> Model {
-    load_builtin("huston-male-50").unwrap().unwrap()
+    load_builtin("huston-male-50").unwrap()
 }
 
 const D: f64 = PI / 180.0;

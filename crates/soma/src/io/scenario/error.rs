@@ -1,8 +1,8 @@
 //! The error of a scenario that cannot be loaded.
 
+use crate::io::model_file::ModelFileError;
 use crate::io::pose_file::PoseErrorKind;
 use crate::io::read::ReadError;
-use crate::model::file::ModelFileError;
 use crate::pose::PostureError;
 use crate::simulate::functions::FunctionError;
 use crate::units::UnitError;

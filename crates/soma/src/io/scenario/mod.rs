@@ -10,8 +10,8 @@ mod values;
 
 pub use error::{ScenarioError, ScenarioErrorKind};
 
+use crate::io::model_file::ModelSource;
 use crate::io::read::{read_text, resolve_source, ReadError, Source, BUILTIN_PREFIX, TEXT_CAP};
-use crate::model::file::ModelSource;
 use crate::model::Model;
 use crate::pose::Pose;
 use crate::simulate::{RunSettings, Setup};

@@ -7,9 +7,10 @@ use super::values::{function, joint_props, nonneg, positive, triple};
 use super::{Scenario, ScenarioError, ScenarioErrorKind};
 use crate::anthropometry;
 use crate::dynamics::{ExternalLoad, JointProperties, LoadFrame};
+use crate::io::located::line_of;
+use crate::io::model_file::{load_named_with_source, ModelSource, Syntax};
 use crate::io::pose_file::parse_pose;
 use crate::io::read::BUILTIN_PREFIX;
-use crate::model::file::{line_of, ModelSource, Syntax};
 use crate::model::{escaped, name_problem, Model, NameKind};
 use crate::pose::{resolve_body, Pose};
 use crate::simulate::contact::{default_spheres, ContactSphere, Ground};
@@ -110,7 +111,7 @@ fn model(cx: &Ctx, raw: &Raw, dir: Option<&Path>) -> Result<(Model, ModelSource)
         }
         _ => model_arg,
     };
-    anthropometry::load_named_with_source(&model_arg, dir).map_err(|e| cx.fail("model", e))
+    load_named_with_source(&model_arg, dir).map_err(|e| cx.fail("model", e))
 }
 
 /// Duration, output rate, gravity, the integrator and how the free speeds start.
@@ -359,12 +360,14 @@ fn contact(
     match c.spheres.as_deref() {
         Some("default") => contacts = default_spheres(model),
         Some("none") | None => {}
-        Some(other) => return Err(cx.fail(
-            "contact.spheres",
-            format!(
+        Some(other) => {
+            return Err(cx.fail(
+                "contact.spheres",
+                format!(
                 "'{other}': expected \"default\" or \"none\" (add spheres with [[contact.sphere]])"
             ),
-        )),
+            ))
+        }
     }
     for (i, s) in c.sphere.iter().enumerate() {
         let key = format!("contact.sphere[{i}]");

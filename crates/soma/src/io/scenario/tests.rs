@@ -40,9 +40,7 @@ fn duplicate_contact_sphere_names_are_an_error() {
 
 #[test]
 fn contact_sphere_named_like_a_default_sphere_is_an_error() {
-    let m = anthropometry::load_builtin(anthropometry::DEFAULT_MODEL)
-        .unwrap()
-        .unwrap();
+    let m = anthropometry::load_builtin(anthropometry::DEFAULT_MODEL).unwrap();
     let taken = default_spheres(&m)[0].name.clone();
     let text = format!(
         "name = \"x\"\nduration = 0.1\n[contact]\nspheres = \"default\"\n[[contact.sphere]]\nname = \"{taken}\"\nbody = \"1\"\ncenter = [0, 0, 0]\nradius = 0.05\n"
