@@ -4,7 +4,7 @@
 //! Run: `cargo run -p soma --example simulate`
 
 use soma::results::{summary_text, OutputFolder, RunInfo, RunStatus};
-use soma::{run, simulate::load_scenario, view::ResultPlots, Outcome};
+use soma::{io::scenario::load_scenario, run, view::ResultPlots, Outcome};
 use std::sync::atomic::AtomicBool;
 
 pub fn main() -> Result<(), Box<dyn std::error::Error>> {

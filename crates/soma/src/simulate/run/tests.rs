@@ -1,9 +1,9 @@
 //! Tests of the run loop: the samples of every integrator, interrupted runs.
 
 use super::*;
+use crate::io::scenario::BUILTIN_SCENARIOS;
 use crate::simulate::record::Memory;
 use crate::simulate::record::Sample;
-use crate::simulate::scenario::BUILTIN_SCENARIOS;
 use std::sync::atomic::Ordering;
 
 /// Memory that asks for the speed rates or not.
