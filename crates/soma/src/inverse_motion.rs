@@ -25,13 +25,13 @@
 // Index loops over several signal columns at once read closer to the formulas.
 #![allow(clippy::needless_range_loop)]
 
+use crate::dynamics::TimedLoad;
 use crate::dynamics::{inverse_dynamics, DynamicsError, Forces, Workspace, DEFAULT_GRAVITY};
 use crate::kinematics::{Configuration, KinematicsError};
 use crate::model::Model;
 use crate::motion::{Motion, MotionError};
 use crate::rotation::{angles_from_matrix_lenient, Convention, Sequence};
 use crate::signal::{butterworth_zero_lag, derivatives, unwrap_angles, FilterError};
-use crate::simulate::TimedLoad;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector6};
 use thiserror::Error;
 

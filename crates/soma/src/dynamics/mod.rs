@@ -77,6 +77,17 @@ pub struct ExternalLoad {
     pub frame: LoadFrame,
 }
 
+/// A load applied during a time window.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimedLoad {
+    /// The load.
+    pub load: ExternalLoad,
+    /// From this time, s.
+    pub start: f64,
+    /// Until this time, s.
+    pub end: f64,
+}
+
 /// The applied forces of one evaluation.
 #[derive(Debug, Clone, Copy)]
 pub struct Forces<'a> {

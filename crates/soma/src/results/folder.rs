@@ -4,10 +4,11 @@
 
 use super::envelope::{Envelope, Plots};
 use super::error::{io_err, OutputError};
+use super::files::write_whole;
 use super::layout::{FILES, MAX_DIGITS, MOT_BODY};
 use super::lock::{Cleanup, FolderLock};
 use super::plot::PlotRenderer;
-use super::rows::{write_whole, Rows};
+use super::rows::Rows;
 use super::stats::{relative_drift, Stats};
 use super::summary::{RunInfo, RunStatus, Summary};
 use super::text::summary_text;

@@ -33,6 +33,7 @@
 
 mod envelope;
 mod error;
+mod files;
 mod folder;
 mod format;
 pub mod layout;

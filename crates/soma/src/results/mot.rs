@@ -2,7 +2,7 @@
 //! streamed during the run, and its header, which needs the row count, is joined at the end.
 
 use super::error::{io_err, OutputError};
-use super::rows::open;
+use super::files::open;
 use super::summary::RunInfo;
 use crate::io::atomic::Stream;
 use std::fs::{self, File};

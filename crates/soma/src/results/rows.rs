@@ -1,6 +1,7 @@
 //! The streamed files of a results folder: their headers, and one row of each per sample.
 
 use super::error::OutputError;
+use super::files::open;
 use super::format::{push_num, push_time};
 use super::layout::{
     contacts_header, joint_moments_header, mot_columns, trajectory_header, ENERGY_HEADER,
@@ -14,21 +15,6 @@ use crate::model::{to_opensim, Model};
 use crate::simulate::Sample;
 use nalgebra::Vector3;
 use std::path::Path;
-
-/// Start the streamed file `dir/name`, written to `dir/name.partial` until committed.
-pub(crate) fn open(dir: &Path, name: &str) -> Result<Stream, OutputError> {
-    Ok(Stream::create(
-        dir.join(name),
-        dir.join(format!("{name}.partial")),
-    )?)
-}
-
-/// Write `bytes` to `dir/name` through `dir/name.partial`, synced, then renamed.
-pub(crate) fn write_whole(dir: &Path, name: &str, bytes: &[u8]) -> Result<(), OutputError> {
-    let mut s = open(dir, name)?;
-    s.write(bytes)?;
-    Ok(s.commit()?)
-}
 
 /// The streamed files and the buffers of the row being written.
 pub(crate) struct Rows {

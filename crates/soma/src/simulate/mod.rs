@@ -14,7 +14,7 @@ pub mod work;
 pub use integrator::Tolerances;
 pub use record::{ContactSample, EnergySample, Memory, Recorder, Sample, DRIFT_FLOOR_J};
 pub use run::{run, Method, Outcome, RunSettings};
-pub use system::{Driver, Setup, SimError, System, TimedLoad, MAX_SPEED};
+pub use system::{Driver, Setup, SimError, System, MAX_SPEED};
 pub use work::{estimate_work, RowSize, WorkError, WorkEstimate, WorkLimits};
 
 #[cfg(test)]

@@ -22,7 +22,7 @@ use super::functions::TimeFunction;
 use super::record::{ContactSample, EnergySample};
 use crate::dynamics::{
     energy, mass_matrix_crba, DynamicsError, ExternalLoad, JointProperties, LimitArcs,
-    PassiveEnergy, Workspace,
+    PassiveEnergy, TimedLoad, Workspace,
 };
 use crate::kinematics::{momenta, Configuration};
 use crate::model::{Model, RootJoint};
@@ -40,17 +40,6 @@ pub struct Driver {
     pub body: usize,
     /// α, β, γ (or x, y, z) as functions of time.
     pub functions: [TimeFunction; 3],
-}
-
-/// A load applied during a time window.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TimedLoad {
-    /// The load.
-    pub load: ExternalLoad,
-    /// From this time, s.
-    pub start: f64,
-    /// Until this time, s.
-    pub end: f64,
 }
 
 /// Everything a simulation applies to the model.

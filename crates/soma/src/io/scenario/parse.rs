@@ -5,7 +5,8 @@
 use super::raw::{Raw, RawContact, RawDriver, RawIntegrator, RawJoint, RawSphere};
 use super::values::{function, joint_props, nonneg, positive, triple};
 use super::{Scenario, ScenarioError, ScenarioErrorKind};
-use crate::anthropometry;
+
+use crate::dynamics::TimedLoad;
 use crate::dynamics::{ExternalLoad, JointProperties, LoadFrame};
 use crate::io::located::line_of;
 use crate::io::model_file::{load_named_with_source, ModelSource, Syntax};
@@ -16,7 +17,7 @@ use crate::pose::{resolve_body, Pose};
 use crate::simulate::contact::{default_spheres, ContactSphere, Ground};
 use crate::simulate::functions::TimeFunction;
 use crate::simulate::Tolerances;
-use crate::simulate::{Driver, Method, RunSettings, Setup, TimedLoad};
+use crate::simulate::{Driver, Method, RunSettings, Setup};
 use crate::units;
 use nalgebra::Vector3;
 use std::path::Path;
@@ -103,7 +104,7 @@ fn model(cx: &Ctx, raw: &Raw, dir: Option<&Path>) -> Result<(Model, ModelSource)
     let model_arg = raw
         .model
         .clone()
-        .unwrap_or_else(|| anthropometry::DEFAULT_MODEL.to_string());
+        .unwrap_or_else(|| crate::io::model_file::DEFAULT_MODEL.to_string());
     // A built-in scenario's model is a built-in, whatever files the current folder holds.
     let model_arg = match cx.file {
         Some(f) if f.starts_with(BUILTIN_PREFIX) && !model_arg.starts_with(BUILTIN_PREFIX) => {
