@@ -12,15 +12,15 @@
 //! the replay test checks that these agree.
 
 use soma::anthropometry;
-use soma::anthropometry::geometric::measurement_file::{parse_measurements, MeasurementSyntax};
-use soma::anthropometry::geometric::yeadon::yeadon_model;
-use soma::io::import::bvh::{parse_bvh, Bvh};
-use soma::io::import::c3d::parse_c3d;
-use soma::io::import::mapping::CoordinateMapping;
-use soma::io::import::skeleton::SkeletonMapping;
-use soma::io::import::storage::{parse_storage, Storage};
-use soma::io::import::trc::parse_trc_bytes;
+use soma::anthropometry::geometric::yeadon_model;
+use soma::anthropometry::geometric::{parse_measurements, MeasurementSyntax};
+use soma::io::import::parse_c3d;
+use soma::io::import::parse_trc_bytes;
+use soma::io::import::CoordinateMapping;
+use soma::io::import::SkeletonMapping;
+use soma::io::import::{parse_bvh, Bvh};
 use soma::io::import::{parse_motion, ImportOptions, MotionFormat};
+use soma::io::import::{parse_storage, Storage};
 use soma::io::model_file::{parse_model, Syntax};
 use soma::io::pose_file::parse_pose;
 use soma::io::scenario::parse_scenario;

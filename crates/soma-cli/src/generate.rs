@@ -4,8 +4,8 @@
 //! file parses, reports and writes.
 
 use crate::CliError;
-use soma::anthropometry::geometric::measurement_file::load_measurements;
-use soma::anthropometry::geometric::yeadon::yeadon_model;
+use soma::anthropometry::geometric::load_measurements;
+use soma::anthropometry::geometric::yeadon_model;
 use soma::anthropometry::scaling::Subject;
 use soma::anthropometry::tables::{generate, generated_toml, Sex, TableKind};
 use std::path::Path;

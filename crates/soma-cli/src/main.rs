@@ -144,10 +144,10 @@ enum Command {
         #[arg(long, allow_hyphen_values = true)]
         duration: Option<f64>,
         /// Refuse a run whose results files are estimated larger than this, GB (1e9 bytes).
-        #[arg(long, default_value_t = soma::simulate::work::DEFAULT_MAX_OUTPUT_BYTES / 1e9, allow_hyphen_values = true)]
+        #[arg(long, default_value_t = soma::simulate::DEFAULT_MAX_OUTPUT_BYTES / 1e9, allow_hyphen_values = true)]
         max_output_gb: f64,
         /// Refuse a run estimated to take more integration steps than this.
-        #[arg(long, default_value_t = soma::simulate::work::DEFAULT_MAX_STEPS, allow_hyphen_values = true)]
+        #[arg(long, default_value_t = soma::simulate::DEFAULT_MAX_STEPS, allow_hyphen_values = true)]
         max_steps: f64,
         /// No progress bar.
         #[arg(long)]

@@ -11,7 +11,7 @@ use soma::kinematics::Configuration;
 use soma::model::Model;
 use soma::motion::Motion;
 use soma::results::read_results;
-use soma::view::plot::{plot_png, plot_svg, Quantity, QUANTITIES};
+use soma::view::{plot_png, plot_svg, Quantity, QUANTITIES};
 use soma::view::{view_html, view_png, HtmlOptions, PngOptions, Style, ViewDirection};
 use std::path::{Path, PathBuf};
 

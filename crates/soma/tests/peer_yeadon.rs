@@ -23,8 +23,8 @@
 
 use nalgebra::{Matrix3, Vector3};
 use serde_json::Value;
-use soma::anthropometry::geometric::measurement_file::{parse_measurements, MeasurementSyntax};
-use soma::anthropometry::geometric::yeadon::{foot_turn, yeadon_model, PlacedSolid, YeadonModel};
+use soma::anthropometry::geometric::{foot_turn, yeadon_model, PlacedSolid, YeadonModel};
+use soma::anthropometry::geometric::{parse_measurements, MeasurementSyntax};
 use soma::inertia::{Inertia, MassProperties};
 use soma::whole_body::WholeBody;
 use std::path::PathBuf;

@@ -238,9 +238,9 @@ fn the_page_documents_the_command_and_results() {
         assert!(doc.contains(s), "{DOC} does not contain {s:?}");
     }
     // The documented defaults are the library's.
-    assert_eq!(soma::simulate::work::DEFAULT_MAX_OUTPUT_BYTES, 4e9);
+    assert_eq!(soma::simulate::DEFAULT_MAX_OUTPUT_BYTES, 4e9);
     assert!(doc.contains("| `--max-output-gb GB` | `4` |"));
-    assert_eq!(soma::simulate::work::DEFAULT_MAX_STEPS, 1e9);
+    assert_eq!(soma::simulate::DEFAULT_MAX_STEPS, 1e9);
     assert!(doc.contains("| `--max-steps N` | `1e9` |"));
     for (file, _) in soma::results::FILES {
         assert!(doc.contains(&format!("`{file}`")), "{DOC}: no {file}");

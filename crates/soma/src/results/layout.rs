@@ -5,7 +5,7 @@
 //! ([`super::read_results`]) looks the columns up by the same functions.
 
 use crate::model::{coordinate_names, moment_names, mot_names, speed_names, Model};
-use crate::simulate::work::RowSize;
+use crate::simulate::RowSize;
 use std::fmt::Write as _;
 
 /// The lock file of a folder being written ([`super::OutputFolder::create`]); it holds the writing
@@ -13,7 +13,7 @@ use std::fmt::Write as _;
 pub const LOCK_FILE: &str = ".soma-simulate.lock";
 
 /// The bytes of one number in the streamed files, with its separator, for estimates
-/// ([`crate::simulate::work`]): `-1.234567890e-1,` (a sign, ten digits, the point, the
+/// (`crate::simulate::work`): `-1.234567890e-1,` (a sign, ten digits, the point, the
 /// exponent's letter, sign and digit, the separator) is 16; times are shorter, exponents of two
 /// digits longer.
 pub const BYTES_PER_NUMBER: f64 = 16.0;

@@ -27,7 +27,7 @@
 //! `_Nm`, `_J`, `_kgmps` (kg m/s), `_kgm2ps` (kg m^2/s). Coordinates and speeds are those of
 //! Huston Tables 11.2 and 11.5 (see [`crate::kinematics`]); joint moments are in each lower
 //!
-//! The folder's layout (file names, column headers, [`FORMAT`]) is [`layout`]; the reader of
+//! The folder's layout (file names, column headers, [`FORMAT`]) is `layout`; the reader of
 //! a finished folder is [`read_results`]. The plots are drawn by a [`PlotRenderer`] given to
 //! [`OutputFolder::finish`] (soma's is `crate::view::ResultPlots`): this module draws nothing.
 
@@ -36,7 +36,7 @@ mod error;
 mod files;
 mod folder;
 mod format;
-pub mod layout;
+mod layout;
 mod lock;
 mod mot;
 mod plot;

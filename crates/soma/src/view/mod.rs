@@ -1,20 +1,24 @@
-//! Pictures of the body: a self-contained HTML page that shows a motion in 3D ([`html`]), a
-//! PNG snapshot drawn in Rust ([`raster`]), plots of a results folder ([`plot`], and the
-//! folder's own plots, [`ResultPlots`]), drawn by the generic SVG charting of [`chart`]. The
+//! Pictures of the body: a self-contained HTML page that shows a motion in 3D (`html`), a
+//! PNG snapshot drawn in Rust (`raster`), plots of a results folder (`plot`, and the
+//! folder's own plots, [`ResultPlots`]), drawn by the generic SVG charting of `chart`. The
 //! pictures of the body are built on a
 //! [`Motion`] of a [`Model`] (a pose is a motion of one frame), through its [`Scene`]: each
 //! body's ellipsoid of equal inertia and the sticks of a stick figure at each frame.
 
-pub mod chart;
-pub mod glyph_backend;
-pub mod html;
-pub mod plot;
-pub mod raster;
-pub mod result_plots;
-pub mod scene;
-pub mod style;
+mod chart;
+mod glyph_backend;
+mod html;
+mod plot;
+mod raster;
+mod result_plots;
+mod scene;
+mod style;
 
-pub use html::{view_html, HtmlOptions};
+pub use chart::{draw_panels, render, time_range, Panel, PANEL_HEIGHT, PLOT_WIDTH};
+pub use glyph_backend::GlyphBackend;
+pub use plot::{plot_png, plot_svg, unit_of, Quantity, QUANTITIES};
+
+pub use html::{view_html, HtmlOptions, ERROR_TITLE, READY_TITLE};
 pub use raster::{view_png, PngOptions};
 pub use result_plots::ResultPlots;
 pub use scene::{equal_inertia_ellipsoid, Ellipsoid, Frame, Scene, SceneBody};

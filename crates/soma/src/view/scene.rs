@@ -29,7 +29,7 @@ pub const MIN_SEMI_AXIS_M: f64 = 0.005;
 pub struct Ellipsoid {
     /// Semi-axes a1, a2, a3 along the principal axes n1, n2, n3, m.
     pub semi_axes: [f64; 3],
-    /// Whether each semi-axis was clamped at [`MIN_SEMI_AXIS_M`].
+    /// Whether each semi-axis was clamped at `MIN_SEMI_AXIS_M`.
     pub clamped: [bool; 3],
     /// The principal axes n1, n2, n3 as columns, components in the body's frame Bk (the
     /// principal moments ascend, I1 ≤ I2 ≤ I3).
@@ -108,7 +108,7 @@ pub struct Scene {
     /// The frames, in time order.
     pub frames: Vec<Frame>,
     /// The height of the ground drawn, m: z = 0 (where `soma simulate` puts it) when no frame
-    /// reaches more than [`GROUND_TOLERANCE_M`] below it, else the lowest point of the motion
+    /// reaches more than `GROUND_TOLERANCE_M` below it, else the lowest point of the motion
     /// (a pose whose O1 is at O, as the reference configuration, stands on its own feet).
     pub ground_z: f64,
 }

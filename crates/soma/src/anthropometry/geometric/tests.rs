@@ -3,7 +3,7 @@
 
 use super::measurements::*;
 use super::yeadon::*;
-use crate::anthropometry::geometric::measurement_file::{parse_measurements, MeasurementSyntax};
+use crate::anthropometry::geometric::{parse_measurements, MeasurementSyntax};
 use crate::inertia::MassProperties;
 use crate::io::model_file::{parse_model, to_toml, Syntax};
 use crate::whole_body::WholeBody;

@@ -12,7 +12,7 @@ use super::ImportError;
 use nalgebra::Vector3;
 use std::path::Path;
 
-/// Marker trajectories from a C3D file (or a TRC file, [`super::trc`]).
+/// Marker trajectories from a C3D file (or a TRC file, `super::trc`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Markers {
     /// The file (as given).

@@ -14,12 +14,19 @@
 
 #![allow(non_snake_case)]
 
-pub mod bvh;
-pub mod c3d;
-pub mod mapping;
-pub mod skeleton;
-pub mod storage;
-pub mod trc;
+mod bvh;
+mod c3d;
+mod mapping;
+mod skeleton;
+mod storage;
+mod trc;
+
+pub use bvh::{parse_bvh, Bvh, BvhAxes, BvhJoint, Channel, MAX_BVH_DEPTH};
+pub use c3d::{load_c3d, parse_c3d, Markers};
+pub use mapping::{CoordinateMapping, JointMap, RotationStep, SignedAxis, OPENSIM_FULL_BODY};
+pub use skeleton::{reference_axis, smallest_rotation, Align, SegmentMap, SkeletonMapping, CMU};
+pub use storage::{parse_storage, Storage};
+pub use trc::{load_trc, parse_trc, parse_trc_bytes};
 
 use crate::model::Model;
 use crate::motion::Motion;
@@ -85,8 +92,8 @@ impl MotionFormat {
 pub struct ImportOptions {
     /// The format; `None`: from the file name.
     pub format: Option<MotionFormat>,
-    /// A mapping file (TOML): a `.mot` coordinate mapping ([`mapping`]) or a BVH skeleton
-    /// mapping ([`skeleton`]); `None`: the defaults.
+    /// A mapping file (TOML): a `.mot` coordinate mapping (`mapping`) or a BVH skeleton
+    /// mapping (`skeleton`); `None`: the defaults.
     pub mapping: Option<std::path::PathBuf>,
     /// BVH: metres per file length unit (0.01 for cm, 0.0254 for inches).
     pub scale: f64,

@@ -4,7 +4,7 @@ use crate::io::model_file::ModelFileError;
 use crate::io::pose_file::PoseErrorKind;
 use crate::io::read::ReadError;
 use crate::pose::PostureError;
-use crate::simulate::functions::FunctionError;
+use crate::simulate::FunctionError;
 use crate::units::UnitError;
 use thiserror::Error;
 

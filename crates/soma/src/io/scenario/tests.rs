@@ -1,6 +1,6 @@
 use super::*;
 use crate::anthropometry;
-use crate::simulate::contact::default_spheres;
+use crate::simulate::default_spheres;
 
 const TWO_SPHERES: &str = r#"
 name = "spheres"

@@ -5,7 +5,7 @@
 use super::raw::{RawFunction, RawJoint};
 use super::ScenarioErrorKind;
 use crate::dynamics::{AngleLimits, JointProperties};
-use crate::simulate::functions::{Spline, TimeFunction};
+use crate::simulate::{Spline, TimeFunction};
 use nalgebra::Vector3;
 
 /// Three finite numbers (`what` names them in the message).

@@ -31,7 +31,7 @@
 //! error of the smooth phases is then that of a fixed step of max_step.
 
 use super::Tolerances;
-use crate::simulate::system::{SimError, System};
+use crate::simulate::{SimError, System};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
 /// The rest of one step of length `h` from (t, x), in place, once `dx` holds the implicit

@@ -2,8 +2,8 @@
 
 use super::*;
 use crate::io::scenario::BUILTIN_SCENARIOS;
-use crate::simulate::record::Memory;
-use crate::simulate::record::Sample;
+use crate::simulate::Memory;
+use crate::simulate::Sample;
 use std::sync::atomic::Ordering;
 
 /// Memory that asks for the speed rates or not.

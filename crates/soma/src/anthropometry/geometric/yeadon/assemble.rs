@@ -2,10 +2,8 @@
 //! the body origins and landmarks of the reference posture, and the model's provenance.
 
 use super::{leak, PlacedSolid, YeadonModel, CITATION};
-use crate::anthropometry::geometric::measurements::{
-    MeasurementError, MeasurementRule, Measurements,
-};
-use crate::anthropometry::geometric::solids::Stadium;
+use crate::anthropometry::geometric::Stadium;
+use crate::anthropometry::geometric::{MeasurementError, MeasurementRule, Measurements};
 use crate::anthropometry::scaling::HEAD_TOP;
 use crate::inertia::MassProperties;
 use crate::model::{Body, Landmark, Model, ModelInfo, Provenance};
@@ -174,7 +172,7 @@ fn yeadon_info(
 ) -> ModelInfo {
     let name = given.name.clone().unwrap_or_else(|| "yeadon".to_string());
     let notes = [
-        format!("Yeadon's 40 solids (39 stadium solids and a semi-ellipsoid) from {} measurements{}", crate::anthropometry::geometric::measurements::NAMES.len(), m.file.as_ref().map(|f| format!(" in {f}")).unwrap_or_default()),
+        format!("Yeadon's 40 solids (39 stadium solids and a semi-ellipsoid) from {} measurements{}", crate::anthropometry::geometric::NAMES.len(), m.file.as_ref().map(|f| format!(" in {f}")).unwrap_or_default()),
         format!("densities: the {} set of Yeadon (1990), as in the yeadon package 2.0.1{}", m.density, if given.mass.is_some() { format!(", times {scale:.6} to give the measured mass {:.3} kg", given.mass.unwrap_or_default()) } else { String::new() }),
         if m.symmetric { "left and right limb measurements averaged".to_string() } else { "left and right limbs as measured".to_string() },
         "bodies: pelvis s0, lumbar s1, chest s2-s4, neck s5, head s6-s7, upper arms a0-a1/b0-b1, forearms a2-a3/b2-b3, hands a4-a6/b4-b6, thighs j0-j2/k0-k2, shanks j3-j4/k3-k4, feet j5-j8/k5-k8".to_string(),
