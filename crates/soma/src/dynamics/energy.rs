@@ -53,7 +53,7 @@ pub fn power(
     ws: &Workspace,
 ) -> Result<Power, DynamicsError> {
     check_workspace(model, ws)?;
-    let names = |i: usize| crate::kinematics::coordinate_names(model)[i].clone();
+    let names = |i: usize| crate::model::coordinate_names(model)[i].clone();
     crate::kinematics::check_vector("speeds", y, model.len(), names)?;
     if !forces.tau.is_empty() {
         crate::kinematics::check_vector("tau", forces.tau, model.len(), names)?;

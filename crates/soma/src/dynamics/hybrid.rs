@@ -67,7 +67,7 @@ pub fn hybrid_dynamics_aba(
 ) -> Result<(), DynamicsError> {
     validate(model, cfg, y, forces, ws)?;
     let n = model.len();
-    let names = |i: usize| crate::kinematics::coordinate_names(model)[i].clone();
+    let names = |i: usize| crate::model::coordinate_names(model)[i].clone();
     crate::kinematics::check_vector("prescribed accelerations", ydot_prescribed, n, names)?;
     if prescribed.len() != n + 1 {
         return Err(DynamicsError::Kinematics(

@@ -6,7 +6,8 @@ use super::workspace::{
     Workspace,
 };
 use super::{DynamicsError, Forces};
-use crate::kinematics::{check_vector, coordinate_names, Configuration};
+use crate::kinematics::{check_vector, Configuration};
+use crate::model::coordinate_names;
 use crate::model::Model;
 use nalgebra::Vector3;
 

@@ -130,7 +130,7 @@ pub(crate) fn validate(
 ) -> Result<(), DynamicsError> {
     check_workspace(model, ws)?;
     cfg.validate(model)?;
-    let names = |i: usize| crate::kinematics::coordinate_names(model)[i].clone();
+    let names = |i: usize| crate::model::coordinate_names(model)[i].clone();
     check_vector("speeds", y, model.len(), names)?;
     if !forces.tau.is_empty() {
         check_vector("tau", forces.tau, model.len(), names)?;

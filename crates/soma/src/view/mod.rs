@@ -21,7 +21,7 @@ pub use plot::{plot_png, plot_svg, unit_of, Quantity, QUANTITIES};
 pub use html::{view_html, HtmlOptions, ERROR_TITLE, READY_TITLE};
 pub use raster::{view_png, PngOptions};
 pub use result_plots::ResultPlots;
-pub use scene::{equal_inertia_ellipsoid, Ellipsoid, Frame, Scene, SceneBody};
+pub use scene::{equal_inertia_ellipsoid, Ellipsoid, Frame, Scene, SceneBody, MIN_SEMI_AXIS_M};
 pub use style::ViewDirection;
 
 use crate::model::Model;
