@@ -1,10 +1,10 @@
 //! A pose file's raw keys to a [`Pose`], in steps (units, posture, speeds, speed rates, forces,
 //! gravity, external loads), each error located at its key and line.
 
-use super::lines::Lines;
 use super::raw::{Entries, RawPose};
-use super::{PoseError, PoseErrorDetail, PoseErrorKind, FORMAT_TAG};
+use super::{PoseError, PoseErrorKind, FORMAT_TAG};
 use crate::dynamics::{ExternalLoad, LoadFrame};
+use crate::io::located::SourceMap;
 use crate::kinematics::Configuration;
 use crate::model::Model;
 use crate::pose::{
@@ -16,11 +16,9 @@ use std::collections::HashMap;
 
 /// An error at a key (path) and line.
 fn at(key: String, line: Option<usize>, kind: impl Into<PoseErrorKind>) -> PoseError {
-    PoseError::from(PoseErrorDetail {
-        line,
-        key: Some(key),
-        ..PoseErrorDetail::new(kind.into())
-    })
+    PoseError::new(kind.into())
+        .at_line(line)
+        .at_key(Some(&key))
 }
 
 /// `section."key"`.
@@ -39,13 +37,21 @@ fn occurrence<'a>(count: &mut HashMap<&'a str, usize>, key: &'a str) -> usize {
 struct Reader<'a> {
     model: &'a Model,
     raw: &'a RawPose,
-    lines: &'a Lines,
+    map: &'a SourceMap,
 }
 
 impl Reader<'_> {
     /// An error at a top-level key.
     fn top(&self, key: &str, kind: impl Into<PoseErrorKind>) -> PoseError {
-        at(key.to_string(), self.lines.top(key), kind)
+        at(key.to_string(), self.map.key_line(key), kind)
+    }
+
+    /// The line of the `nth` (0-based) entry with key `key` of a section (JSON may repeat a
+    /// key), else the section's line.
+    fn entry(&self, section: &str, nth: usize, key: &str) -> Option<usize> {
+        self.map
+            .nth_key_line(&format!("{section}.{key}"), nth)
+            .or_else(|| self.map.key_line(section))
     }
 
     /// Resolve a section of body-keyed triplets into `out` (body k at its joint range), each
@@ -63,7 +69,7 @@ impl Reader<'_> {
         for (key, values) in &entries.0 {
             let p = path(section, key);
             let nth = occurrence(&mut count, key);
-            let line = self.lines.entry(section, nth, key);
+            let line = self.entry(section, nth, key);
             let k = resolve_body(self.model, key).map_err(|e| at(p.clone(), line, e))?;
             out.set_body(self.model, k, values, what, factor, &p)
                 .map_err(|e| at(p.clone(), line, e))?;
@@ -97,7 +103,7 @@ impl Reader<'_> {
         for (key, value) in &entries.0 {
             let p = path("coordinates", key);
             let nth = occurrence(&mut count, key);
-            let line = self.lines.entry("coordinates", nth, key);
+            let line = self.entry("coordinates", nth, key);
             let err = |e: PostureError| at(p.clone(), line, e);
             let (index, kind) = coordinate(self.model, key).map_err(err)?;
             let factor = match kind {
@@ -142,9 +148,9 @@ impl Reader<'_> {
         if let Some((origin, e)) = q.root_out_of_range() {
             let key = origin.unwrap_or("root_position").to_string();
             let line = if key == "root_position" {
-                self.lines.top("root_position")
+                self.map.key_line("root_position")
             } else {
-                self.lines.top("coordinates")
+                self.map.key_line("coordinates")
             };
             return Err(at(key, line, e));
         }
@@ -252,7 +258,7 @@ impl Reader<'_> {
         let mut external = Vec::new();
         for (i, l) in self.raw.external_forces.iter().flatten().enumerate() {
             let key = format!("external_forces[{i}]");
-            let line = self.lines.top("external_forces");
+            let line = self.map.key_line("external_forces");
             let err = |e: PostureError| at(key.clone(), line, e);
             let body = resolve_body(self.model, &l.body).map_err(err)?;
             let triple = |v: &Option<Vec<f64>>,
@@ -289,9 +295,9 @@ impl Reader<'_> {
     }
 }
 
-/// The pose of a raw file for `model`, errors located by `lines`.
-pub(super) fn build(model: &Model, raw: &RawPose, lines: &Lines) -> Result<Pose, PoseError> {
-    let r = Reader { model, raw, lines };
+/// The pose of a raw file for `model`, errors located by `map` (the file's key paths).
+pub(super) fn build(model: &Model, raw: &RawPose, map: &SourceMap) -> Result<Pose, PoseError> {
+    let r = Reader { model, raw, map };
     if let Some(f) = &raw.format {
         if f != FORMAT_TAG {
             return Err(r.top("format", PoseErrorKind::Format(f.clone())));
@@ -317,7 +323,7 @@ pub(super) fn build(model: &Model, raw: &RawPose, lines: &Lines) -> Result<Pose,
     // Every entry was checked finite and every length is 3N+3, so this cannot fail; map its
     // error anyway rather than panic.
     let configuration = Configuration::from_coordinates(model, &q)
-        .map_err(|e| PoseError::from(PoseErrorDetail::new(PostureError::from(e).into())))?;
+        .map_err(|e| PoseError::new(PostureError::from(e).into()))?;
     let speed_rates = r.rates(
         (
             "root_acceleration",

@@ -22,15 +22,14 @@
 //!   (ŷk, angular velocity of Bk relative to Bj, components in Bj's frame, always rad/s).
 //!
 //! Everything is converted to SI here. The reader reads the raw serde struct (`raw`), locates
-//! its keys in the text (`lines`), then resolves the body keys with located errors (`build`), so
+//! its keys in the text ([`SourceMap`]), then resolves the body keys with located errors (`build`), so
 //! that a state file can add keys (speed rates, joint moments, external forces) to the raw
 //! struct and resolve them with the same body-key and triplet helpers of [`crate::pose`].
 
 mod build;
-mod lines;
 mod raw;
 
-use crate::io::located::{column_of as col_of, line_of};
+use crate::io::located::{Located, SourceMap};
 use crate::io::model_file::Syntax;
 use crate::model::Model;
 use crate::pose::{Pose, PostureError};
@@ -61,72 +60,10 @@ pub enum PoseErrorKind {
     Posture(#[from] PostureError),
 }
 
-/// Where and why a pose file failed.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PoseErrorDetail {
-    /// The file name, as given.
-    pub file: Option<String>,
-    /// 1-based line, where known.
-    pub line: Option<usize>,
-    /// 1-based column, where known.
-    pub column: Option<usize>,
-    /// The key concerned, as a path: `angles."lower left arm"`, `root_position`, `units`.
-    pub key: Option<String>,
-    /// The rule.
-    pub kind: PoseErrorKind,
-}
-
-/// A pose file that cannot be loaded: the file, the line (where known), the key and the rule.
-/// The details are boxed (an error is rare; a `Result` stays small); read them through `Deref`:
-/// `err.line`, `err.key`, `err.kind`.
-#[derive(Debug, Clone, PartialEq, Error)]
-#[error("{}{}", self.0.location(), self.0.kind)]
-pub struct PoseError(pub Box<PoseErrorDetail>);
-
-impl std::ops::Deref for PoseError {
-    type Target = PoseErrorDetail;
-    fn deref(&self) -> &PoseErrorDetail {
-        &self.0
-    }
-}
-
-impl From<PoseErrorDetail> for PoseError {
-    fn from(d: PoseErrorDetail) -> PoseError {
-        PoseError(Box::new(d))
-    }
-}
-
-impl PoseErrorDetail {
-    pub(super) fn new(kind: PoseErrorKind) -> PoseErrorDetail {
-        PoseErrorDetail {
-            file: None,
-            line: None,
-            column: None,
-            key: None,
-            kind,
-        }
-    }
-
-    fn location(&self) -> String {
-        let mut s = String::new();
-        if let Some(f) = &self.file {
-            s.push_str(f);
-            if let Some(l) = self.line {
-                s.push_str(&format!(":{l}"));
-                if let Some(c) = self.column {
-                    s.push_str(&format!(":{c}"));
-                }
-            }
-            s.push_str(": ");
-        } else if let Some(l) = self.line {
-            s.push_str(&format!("line {l}: "));
-        }
-        if let Some(k) = &self.key {
-            s.push_str(&format!("{k}: "));
-        }
-        s
-    }
-}
+/// A pose file that cannot be loaded: the file, the line and column (where known), the key
+/// (a path: `angles."lower left arm"`, `root_position`, `units`) and the rule; read the details
+/// through `Deref`: `err.line`, `err.key`, `err.kind`.
+pub type PoseError = Located<PoseErrorKind>;
 
 /// Parse a pose file's text for `model`. `file_name` names the file in error messages.
 pub fn parse_pose(
@@ -135,47 +72,37 @@ pub fn parse_pose(
     syntax: Syntax,
     file_name: Option<&str>,
 ) -> Result<Pose, PoseError> {
-    let with_file = |mut e: PoseErrorDetail| {
-        e.file = file_name.map(str::to_string);
-        PoseError::from(e)
-    };
     let raw: raw::RawPose = match syntax {
         Syntax::Toml => toml::from_str(text).map_err(|e| {
-            let mut err = PoseErrorDetail::new(PoseErrorKind::Syntax(e.message().to_string()));
+            let mut err = PoseError::new(PoseErrorKind::Syntax(e.message().to_string()));
             if let Some(span) = e.span() {
-                err.line = Some(line_of(text, span.start));
-                err.column = Some(col_of(text, span.start));
+                let map = SourceMap::lines(text);
+                err.line = Some(map.line(span.start));
+                err.column = Some(map.column(span.start));
             }
-            with_file(err)
+            err.in_file(file_name)
         })?,
         Syntax::Json => serde_json::from_str(text).map_err(|e| {
             let msg = e.to_string();
             let suffix = format!(" at line {} column {}", e.line(), e.column());
             let msg = msg.strip_suffix(&suffix).unwrap_or(&msg).to_string();
-            let mut err = PoseErrorDetail::new(PoseErrorKind::Syntax(msg));
+            let mut err = PoseError::new(PoseErrorKind::Syntax(msg));
             if e.line() > 0 {
                 err.line = Some(e.line());
                 err.column = Some(e.column().max(1));
             }
-            with_file(err)
+            err.in_file(file_name)
         })?,
     };
-    let lines = match syntax {
-        Syntax::Toml => lines::toml_lines(text),
-        Syntax::Json => lines::json_lines(text, &raw),
-    };
-    build::build(model, &raw, &lines).map_err(|e| with_file(*e.0))
+    let map = SourceMap::new(text, syntax);
+    build::build(model, &raw, &map).map_err(|e| e.in_file(file_name))
 }
 
 /// Read and parse a pose file; TOML unless the name ends in `.json`.
 pub fn load_pose(model: &Model, path: &Path) -> Result<Pose, PoseError> {
     let name = path.display().to_string();
-    let text = crate::io::read::read_text(path, crate::io::read::TEXT_CAP).map_err(|e| {
-        PoseError::from(PoseErrorDetail {
-            file: Some(name.clone()),
-            ..PoseErrorDetail::new(PoseErrorKind::Io(e))
-        })
-    })?;
+    let text = crate::io::read::read_text(path, crate::io::read::TEXT_CAP)
+        .map_err(|e| PoseError::new(PoseErrorKind::Io(e)).in_file(Some(&name)))?;
     parse_pose(model, &text, Syntax::from_path(path), Some(&name))
 }
 
