@@ -16,9 +16,7 @@ use std::collections::HashMap;
 
 /// An error at a key (path) and line.
 fn at(key: String, line: Option<usize>, kind: impl Into<PoseErrorKind>) -> PoseError {
-    PoseError::new(kind.into())
-        .at_line(line)
-        .at_key(Some(&key))
+    PoseError::new(kind.into()).at_line(line).at_key(Some(&key))
 }
 
 /// `section."key"`.
