@@ -61,10 +61,22 @@ fn parse_count(file: &str, line: usize, key: &str, v: &str) -> Result<usize, Imp
     })
 }
 
-/// Parse the text of a `.mot` / `.sto` file named `file` (for messages).
-pub fn parse_storage(text: &str, file: &str) -> Result<Storage, ImportError> {
-    let lines: Vec<&str> = text.lines().collect();
-    let end = lines
+/// What the header (the lines before `endheader`) says.
+#[derive(Default)]
+struct Header {
+    /// The name line, if any.
+    name: Option<String>,
+    /// `inDegrees=yes|no`, if given.
+    in_degrees: Option<bool>,
+    /// `nRows` / `datarows`: (count, 1-based line).
+    n_rows: Option<(usize, usize)>,
+    /// `nColumns` / `datacolumns`: (count, 1-based line).
+    n_cols: Option<(usize, usize)>,
+}
+
+/// The 0-based index of the `endheader` line.
+fn find_endheader(lines: &[&str], file: &str) -> Result<usize, ImportError> {
+    lines
         .iter()
         .position(|l| l.trim().eq_ignore_ascii_case("endheader"))
         .ok_or_else(|| {
@@ -73,38 +85,55 @@ pub fn parse_storage(text: &str, file: &str) -> Result<Storage, ImportError> {
                 lines.len().max(1),
                 "no `endheader` line: not an OpenSim .mot/.sto file, or its header is cut short",
             )
-        })?;
-    let mut name = None;
-    let mut in_degrees = None;
-    let mut n_rows: Option<(usize, usize)> = None; // (count, line)
-    let mut n_cols: Option<(usize, usize)> = None;
-    for (i, raw) in lines[..end].iter().enumerate() {
-        let ln = i + 1;
-        let l = raw.trim();
-        if l.is_empty() {
-            continue;
-        }
-        if let Some((k, v)) = l.split_once('=') {
-            match k.trim() {
-                "nRows" => n_rows = Some((parse_count(file, ln, "nRows", v)?, ln)),
-                "nColumns" => n_cols = Some((parse_count(file, ln, "nColumns", v)?, ln)),
-                "inDegrees" => {
-                    in_degrees = Some(match v.trim().to_ascii_lowercase().as_str() {
-                        "yes" | "true" => true,
-                        "no" | "false" => false,
-                        other => {
-                            return Err(ImportError::at(
-                                file,
-                                ln,
-                                format!("header inDegrees: `{other}` is not yes or no"),
-                            ))
-                        }
-                    })
-                }
-                _ => {}
+        })
+}
+
+/// `inDegrees=v`: yes/true or no/false (any case).
+fn parse_in_degrees(file: &str, ln: usize, v: &str) -> Result<bool, ImportError> {
+    match v.trim().to_ascii_lowercase().as_str() {
+        "yes" | "true" => Ok(true),
+        "no" | "false" => Ok(false),
+        other => Err(ImportError::at(
+            file,
+            ln,
+            format!("header inDegrees: `{other}` is not yes or no"),
+        )),
+    }
+}
+
+impl Header {
+    /// Read the header lines `lines` (those before `endheader`).
+    fn parse(lines: &[&str], file: &str) -> Result<Header, ImportError> {
+        let mut header = Header::default();
+        for (i, raw) in lines.iter().enumerate() {
+            let ln = i + 1;
+            let l = raw.trim();
+            if l.is_empty() {
+                continue;
             }
-            continue;
+            if let Some((k, v)) = l.split_once('=') {
+                header.key_value(file, ln, k, v)?;
+            } else {
+                header.simm_line(file, i, l)?;
+            }
         }
+        Ok(header)
+    }
+
+    /// An OpenSim 4 `key=value` line on 1-based line `ln`; unknown keys are ignored.
+    fn key_value(&mut self, file: &str, ln: usize, k: &str, v: &str) -> Result<(), ImportError> {
+        match k.trim() {
+            "nRows" => self.n_rows = Some((parse_count(file, ln, "nRows", v)?, ln)),
+            "nColumns" => self.n_cols = Some((parse_count(file, ln, "nColumns", v)?, ln)),
+            "inDegrees" => self.in_degrees = Some(parse_in_degrees(file, ln, v)?),
+            _ => {}
+        }
+        Ok(())
+    }
+
+    /// A SIMM-style `key value ...` line `l` at 0-based index `i` (the first line is the name).
+    fn simm_line(&mut self, file: &str, i: usize, l: &str) -> Result<(), ImportError> {
+        let ln = i + 1;
         let mut words = l.split_whitespace();
         let key = words.next().unwrap_or_default();
         let rest: Vec<&str> = words.collect();
@@ -113,9 +142,9 @@ pub fn parse_storage(text: &str, file: &str) -> Result<Storage, ImportError> {
                 let v = rest.first().copied().unwrap_or_default();
                 let n = parse_count(file, ln, key, v)?;
                 if key == "datacolumns" {
-                    n_cols = Some((n, ln));
+                    self.n_cols = Some((n, ln));
                 } else {
-                    n_rows = Some((n, ln));
+                    self.n_rows = Some((n, ln));
                 }
             }
             "range"
@@ -131,11 +160,22 @@ pub fn parse_storage(text: &str, file: &str) -> Result<Storage, ImportError> {
                 ));
             }
             "range" => {}
-            _ if i == 0 => name = Some(l.to_string()),
+            _ if i == 0 => self.name = Some(l.to_string()),
             _ => {}
         }
+        Ok(())
     }
-    // Labels: the first non-blank line after endheader.
+}
+
+/// The column labels: the first non-blank line after `endheader` (index `end`). Returns the
+/// labels and the 0-based index of their line; checks `time` first, no label twice, and the
+/// header's column count `n_cols`.
+fn parse_labels(
+    lines: &[&str],
+    end: usize,
+    file: &str,
+    n_cols: Option<(usize, usize)>,
+) -> Result<(Vec<String>, usize), ImportError> {
     let mut k = end + 1;
     while k < lines.len() && lines[k].trim().is_empty() {
         k += 1;
@@ -180,6 +220,18 @@ pub fn parse_storage(text: &str, file: &str) -> Result<Storage, ImportError> {
             ));
         }
     }
+    Ok((labels, k))
+}
+
+/// The data rows after the labels (on 0-based line `k`, 1-based `labels_line`): the rows and
+/// the 1-based line of each.
+fn parse_rows(
+    lines: &[&str],
+    k: usize,
+    labels: &[String],
+    labels_line: usize,
+    file: &str,
+) -> Result<(Vec<Vec<f64>>, Vec<usize>), ImportError> {
     let mut rows = Vec::new();
     let mut row_lines = Vec::new();
     for (i, raw) in lines.iter().enumerate().skip(k + 1) {
@@ -187,47 +239,8 @@ pub fn parse_storage(text: &str, file: &str) -> Result<Storage, ImportError> {
         if raw.trim().is_empty() {
             continue;
         }
-        let words: Vec<&str> = raw.split_whitespace().collect();
-        if words.len() != labels.len() {
-            return Err(ImportError::at(
-                file,
-                ln,
-                format!(
-                    "{} values, but there are {} columns (labels on line {labels_line}){}",
-                    words.len(),
-                    labels.len(),
-                    if i + 1 == lines.len() && words.len() < labels.len() {
-                        "; the last row is cut short (truncated file?)"
-                    } else {
-                        ""
-                    }
-                ),
-            ));
-        }
-        let mut row = Vec::with_capacity(words.len());
-        for (j, w) in words.iter().enumerate() {
-            match w.parse::<f64>() {
-                Ok(v) if v.is_finite() => row.push(v),
-                Ok(_) => {
-                    return Err(ImportError::at(
-                        file,
-                        ln,
-                        format!(
-                            "column {} ({}): `{w}` is not a finite number",
-                            j + 1,
-                            labels[j]
-                        ),
-                    ))
-                }
-                Err(_) => {
-                    return Err(ImportError::at(
-                        file,
-                        ln,
-                        format!("column {} ({}): `{w}` is not a number", j + 1, labels[j]),
-                    ))
-                }
-            }
-        }
+        let last_line = i + 1 == lines.len();
+        let row = parse_row(raw, ln, last_line, labels, labels_line, file)?;
         if let Some(prev) = rows.last().map(|r: &Vec<f64>| r[0]) {
             if row[0] <= prev {
                 return Err(ImportError::at(
@@ -244,34 +257,105 @@ pub fn parse_storage(text: &str, file: &str) -> Result<Storage, ImportError> {
         rows.push(row);
         row_lines.push(ln);
     }
-    if rows.is_empty() {
+    Ok((rows, row_lines))
+}
+
+/// One data row `raw` on 1-based line `ln` (`last_line`: the file's last line): one finite
+/// number per label.
+fn parse_row(
+    raw: &str,
+    ln: usize,
+    last_line: bool,
+    labels: &[String],
+    labels_line: usize,
+    file: &str,
+) -> Result<Vec<f64>, ImportError> {
+    let words: Vec<&str> = raw.split_whitespace().collect();
+    if words.len() != labels.len() {
         return Err(ImportError::at(
             file,
-            lines.len().max(1),
+            ln,
+            format!(
+                "{} values, but there are {} columns (labels on line {labels_line}){}",
+                words.len(),
+                labels.len(),
+                if last_line && words.len() < labels.len() {
+                    "; the last row is cut short (truncated file?)"
+                } else {
+                    ""
+                }
+            ),
+        ));
+    }
+    let mut row = Vec::with_capacity(words.len());
+    for (j, w) in words.iter().enumerate() {
+        match w.parse::<f64>() {
+            Ok(v) if v.is_finite() => row.push(v),
+            Ok(_) => {
+                return Err(ImportError::at(
+                    file,
+                    ln,
+                    format!(
+                        "column {} ({}): `{w}` is not a finite number",
+                        j + 1,
+                        labels[j]
+                    ),
+                ))
+            }
+            Err(_) => {
+                return Err(ImportError::at(
+                    file,
+                    ln,
+                    format!("column {} ({}): `{w}` is not a number", j + 1, labels[j]),
+                ))
+            }
+        }
+    }
+    Ok(row)
+}
+
+/// At least one row, and as many as the header's `n_rows` says (if it does).
+fn check_row_count(
+    rows: usize,
+    n_rows: Option<(usize, usize)>,
+    last_line: usize,
+    file: &str,
+) -> Result<(), ImportError> {
+    if rows == 0 {
+        return Err(ImportError::at(
+            file,
+            last_line,
             "no data rows after the column labels (truncated?)",
         ));
     }
     if let Some((n, ln)) = n_rows {
-        if n != rows.len() {
+        if n != rows {
             return Err(ImportError::at(
                 file,
-                lines.len().max(1),
+                last_line,
                 format!(
-                    "{} data rows, but the header (line {ln}) says {n}{}",
-                    rows.len(),
-                    if rows.len() < n {
-                        " (truncated file?)"
-                    } else {
-                        ""
-                    }
+                    "{rows} data rows, but the header (line {ln}) says {n}{}",
+                    if rows < n { " (truncated file?)" } else { "" }
                 ),
             ));
         }
     }
+    Ok(())
+}
+
+/// Parse the text of a `.mot` / `.sto` file named `file` (for messages).
+pub fn parse_storage(text: &str, file: &str) -> Result<Storage, ImportError> {
+    let lines: Vec<&str> = text.lines().collect();
+    let end = find_endheader(&lines, file)?;
+    let header = Header::parse(&lines[..end], file)?;
+    let (labels, k) = parse_labels(&lines, end, file, header.n_cols)?;
+    let labels_line = k + 1;
+    let (rows, row_lines) = parse_rows(&lines, k, &labels, labels_line, file)?;
+    check_row_count(rows.len(), header.n_rows, lines.len().max(1), file)?;
     Ok(Storage {
         file: file.to_string(),
-        name,
-        in_degrees,
+        name: header.name,
+        in_degrees: header.in_degrees,
         labels,
         labels_line,
         rows,
