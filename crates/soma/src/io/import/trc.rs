@@ -29,58 +29,97 @@ fn fields(line: &str) -> Vec<&str> {
         .collect()
 }
 
-/// Parse the text of a TRC file named `file` (for messages).
-pub fn parse_trc(text: &str, file: &str) -> Result<Markers, ImportError> {
-    let lines: Vec<&str> = text.lines().collect();
-    let at = |l: usize, m: String| ImportError::at(file, l, m);
-    let line = |k: usize, what: &str| {
-        lines.get(k).copied().ok_or_else(|| {
-            at(
-                lines.len().max(1),
-                format!("the file ends where {what} was expected (truncated?)"),
-            )
-        })
-    };
-    let first = fields(line(0, "the `PathFileType` line")?);
-    if first[0].trim() != "PathFileType" {
-        return Err(at(
-            1,
-            format!(
-                "the first line starts with `{}`; a TRC file starts with `PathFileType`",
-                first[0].trim()
-            ),
-        ));
-    }
-    let keys = fields(line(1, "the header keys (DataRate, ...)")?);
-    let values = fields(line(2, "the header values")?);
-    let value = |key: &str| -> Result<&str, ImportError> {
-        let i = keys
-            .iter()
-            .position(|k| k.trim() == key)
-            .ok_or_else(|| at(2, format!("the header has no `{key}`")))?;
-        Ok(values.get(i).map(|v| v.trim()).unwrap_or(""))
-    };
-    let count = |key: &str| -> Result<usize, ImportError> {
-        let v = value(key)?;
-        v.parse()
-            .map_err(|_| at(3, format!("{key} `{v}` is not a count")))
-    };
-    let rate = value("DataRate")?;
-    let rate_hz = match rate.parse::<f64>() {
-        Ok(r) if r.is_finite() && r > 0.0 => r,
-        _ => {
+/// Line `k` (0-based) of `lines`, or a truncation error naming `what` was expected there.
+fn line<'a>(lines: &[&'a str], k: usize, what: &str, file: &str) -> Result<&'a str, ImportError> {
+    lines.get(k).copied().ok_or_else(|| {
+        ImportError::at(
+            file,
+            lines.len().max(1),
+            format!("the file ends where {what} was expected (truncated?)"),
+        )
+    })
+}
+
+/// What lines 1-3 (`PathFileType`, the header keys, their values) say.
+struct TrcHeader {
+    /// `DataRate`, frames per second.
+    rate_hz: f64,
+    /// `NumFrames`.
+    n_frames: usize,
+    /// `NumMarkers`.
+    n_markers: usize,
+    /// `Units`, as written.
+    units: String,
+    /// Metres per file unit.
+    scale: f64,
+}
+
+impl TrcHeader {
+    /// Read lines 1-3.
+    fn parse(lines: &[&str], file: &str) -> Result<TrcHeader, ImportError> {
+        let at = |l: usize, m: String| ImportError::at(file, l, m);
+        let first = fields(line(lines, 0, "the `PathFileType` line", file)?);
+        if first[0].trim() != "PathFileType" {
             return Err(at(
-                3,
-                format!("DataRate `{rate}` is not a positive number of frames per second"),
-            ))
+                1,
+                format!(
+                    "the first line starts with `{}`; a TRC file starts with `PathFileType`",
+                    first[0].trim()
+                ),
+            ));
         }
-    };
-    let n_frames = count("NumFrames")?;
-    let n_markers = count("NumMarkers")?;
-    let units = value("Units")?.to_string();
-    let scale = unit_scale(&units)
-        .ok_or_else(|| at(3, format!("Units `{units}` is not mm, cm, m or in")))?;
-    let names = fields(line(3, "the marker names (`Frame#  Time  ...`)")?);
+        let keys = fields(line(lines, 1, "the header keys (DataRate, ...)", file)?);
+        let values = fields(line(lines, 2, "the header values", file)?);
+        let value = |key: &str| -> Result<&str, ImportError> {
+            let i = keys
+                .iter()
+                .position(|k| k.trim() == key)
+                .ok_or_else(|| at(2, format!("the header has no `{key}`")))?;
+            Ok(values.get(i).map(|v| v.trim()).unwrap_or(""))
+        };
+        let count = |key: &str| -> Result<usize, ImportError> {
+            let v = value(key)?;
+            v.parse()
+                .map_err(|_| at(3, format!("{key} `{v}` is not a count")))
+        };
+        let rate = value("DataRate")?;
+        let rate_hz = match rate.parse::<f64>() {
+            Ok(r) if r.is_finite() && r > 0.0 => r,
+            _ => {
+                return Err(at(
+                    3,
+                    format!("DataRate `{rate}` is not a positive number of frames per second"),
+                ))
+            }
+        };
+        let n_frames = count("NumFrames")?;
+        let n_markers = count("NumMarkers")?;
+        let units = value("Units")?.to_string();
+        let scale = unit_scale(&units)
+            .ok_or_else(|| at(3, format!("Units `{units}` is not mm, cm, m or in")))?;
+        Ok(TrcHeader {
+            rate_hz,
+            n_frames,
+            n_markers,
+            units,
+            scale,
+        })
+    }
+}
+
+/// The marker names of line 4, checked against `NumMarkers` and line 5's component names.
+fn parse_marker_names(
+    lines: &[&str],
+    n_markers: usize,
+    file: &str,
+) -> Result<Vec<String>, ImportError> {
+    let at = |l: usize, m: String| ImportError::at(file, l, m);
+    let names = fields(line(
+        lines,
+        3,
+        "the marker names (`Frame#  Time  ...`)",
+        file,
+    )?);
     if names[0].trim() != "Frame#" {
         return Err(at(
             4,
@@ -106,10 +145,15 @@ pub fn parse_trc(text: &str, file: &str) -> Result<Markers, ImportError> {
             ),
         ));
     }
-    let components = fields(line(4, "the component names (`X1  Y1  Z1 ...`)")?)
-        .iter()
-        .filter(|c| !c.trim().is_empty())
-        .count();
+    let components = fields(line(
+        lines,
+        4,
+        "the component names (`X1  Y1  Z1 ...`)",
+        file,
+    )?)
+    .iter()
+    .filter(|c| !c.trim().is_empty())
+    .count();
     if components != 3 * n_markers {
         return Err(at(
             5,
@@ -119,6 +163,86 @@ pub fn parse_trc(text: &str, file: &str) -> Result<Markers, ImportError> {
             ),
         ));
     }
+    Ok(labels)
+}
+
+/// The frame number and time (s) of a data row's fields `f` on 1-based line `ln`.
+fn frame_and_time(f: &[&str], ln: usize, file: &str) -> Result<(usize, f64), ImportError> {
+    let frame: usize = f[0].trim().parse().map_err(|_| {
+        ImportError::at(
+            file,
+            ln,
+            format!("Frame# `{}` is not a frame number", f[0].trim()),
+        )
+    })?;
+    let time = f.get(1).map(|t| t.trim()).unwrap_or("");
+    match time.parse::<f64>() {
+        Ok(t) if t.is_finite() => Ok((frame, t)),
+        _ => Err(ImportError::at(
+            file,
+            ln,
+            format!("Time `{time}` is not a finite number"),
+        )),
+    }
+}
+
+/// The marker positions (m) of a data row's fields `f` on 1-based line `ln`; `None` for a
+/// missing marker (all three fields empty).
+fn marker_positions(
+    f: &[&str],
+    ln: usize,
+    labels: &[String],
+    scale: f64,
+    file: &str,
+) -> Result<Vec<Option<Vector3<f64>>>, ImportError> {
+    let at = |l: usize, m: String| ImportError::at(file, l, m);
+    let mut row = Vec::with_capacity(labels.len());
+    for (m, label) in labels.iter().enumerate() {
+        let mut xyz = [None; 3];
+        for (c, v) in xyz.iter_mut().enumerate() {
+            let s = f.get(2 + 3 * m + c).map(|s| s.trim()).unwrap_or("");
+            if s.is_empty() {
+                continue;
+            }
+            match s.parse::<f64>() {
+                Ok(x) if x.is_finite() => *v = Some(x * scale),
+                _ => {
+                    return Err(at(
+                        ln,
+                        format!(
+                            "marker {label}, {}: `{s}` is not a finite number",
+                            ["X", "Y", "Z"][c]
+                        ),
+                    ))
+                }
+            }
+        }
+        row.push(match xyz {
+            [Some(x), Some(y), Some(z)] => Some(Vector3::new(x, y, z)),
+            [None, None, None] => None,
+            _ => {
+                return Err(at(
+                    ln,
+                    format!("marker {label}: give all of X, Y, Z or none (missing)"),
+                ))
+            }
+        });
+    }
+    Ok(row)
+}
+
+/// `positions[f][m]`: marker m in frame f, m; `None` where missing (as [`Markers::positions`]).
+type FramePositions = Vec<Vec<Option<Vector3<f64>>>>;
+
+/// The data rows from line 6 on: the first frame number and the positions (m) per frame.
+fn parse_frames(
+    lines: &[&str],
+    labels: &[String],
+    scale: f64,
+    file: &str,
+) -> Result<(Option<usize>, FramePositions), ImportError> {
+    let at = |l: usize, m: String| ImportError::at(file, l, m);
+    let n_markers = labels.len();
     let width = 2 + 3 * n_markers;
     let mut positions = Vec::new();
     let mut first_frame = None;
@@ -138,17 +262,7 @@ pub fn parse_trc(text: &str, file: &str) -> Result<Markers, ImportError> {
                 ),
             ));
         }
-        let frame: usize = f[0].trim().parse().map_err(|_| {
-            at(
-                ln,
-                format!("Frame# `{}` is not a frame number", f[0].trim()),
-            )
-        })?;
-        let time = f.get(1).map(|t| t.trim()).unwrap_or("");
-        let t = match time.parse::<f64>() {
-            Ok(t) if t.is_finite() => t,
-            _ => return Err(at(ln, format!("Time `{time}` is not a finite number"))),
-        };
+        let (frame, t) = frame_and_time(&f, ln, file)?;
         if let Some((prev, pl)) = last {
             if t <= prev {
                 return Err(at(
@@ -159,40 +273,19 @@ pub fn parse_trc(text: &str, file: &str) -> Result<Markers, ImportError> {
         }
         last = Some((t, ln));
         first_frame.get_or_insert(frame);
-        let mut row = Vec::with_capacity(n_markers);
-        for (m, label) in labels.iter().enumerate() {
-            let mut xyz = [None; 3];
-            for (c, v) in xyz.iter_mut().enumerate() {
-                let s = f.get(2 + 3 * m + c).map(|s| s.trim()).unwrap_or("");
-                if s.is_empty() {
-                    continue;
-                }
-                match s.parse::<f64>() {
-                    Ok(x) if x.is_finite() => *v = Some(x * scale),
-                    _ => {
-                        return Err(at(
-                            ln,
-                            format!(
-                                "marker {label}, {}: `{s}` is not a finite number",
-                                ["X", "Y", "Z"][c]
-                            ),
-                        ))
-                    }
-                }
-            }
-            row.push(match xyz {
-                [Some(x), Some(y), Some(z)] => Some(Vector3::new(x, y, z)),
-                [None, None, None] => None,
-                _ => {
-                    return Err(at(
-                        ln,
-                        format!("marker {label}: give all of X, Y, Z or none (missing)"),
-                    ))
-                }
-            });
-        }
-        positions.push(row);
+        positions.push(marker_positions(&f, ln, labels, scale, file)?);
     }
+    Ok((first_frame, positions))
+}
+
+/// Parse the text of a TRC file named `file` (for messages).
+pub fn parse_trc(text: &str, file: &str) -> Result<Markers, ImportError> {
+    let lines: Vec<&str> = text.lines().collect();
+    let at = |l: usize, m: String| ImportError::at(file, l, m);
+    let header = TrcHeader::parse(&lines, file)?;
+    let n_frames = header.n_frames;
+    let labels = parse_marker_names(&lines, header.n_markers, file)?;
+    let (first_frame, positions) = parse_frames(&lines, &labels, header.scale, file)?;
     if positions.len() != n_frames {
         return Err(at(
             lines.len().max(1),
@@ -213,8 +306,8 @@ pub fn parse_trc(text: &str, file: &str) -> Result<Markers, ImportError> {
     Ok(Markers {
         file: file.to_string(),
         labels,
-        rate_hz,
-        units,
+        rate_hz: header.rate_hz,
+        units: header.units,
         first_frame: first_frame.unwrap_or(1),
         positions,
     })
