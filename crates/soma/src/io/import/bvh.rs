@@ -345,10 +345,9 @@ fn parse_tree(
     Ok(())
 }
 
-/// Parse the text of a BVH file named `file` (for messages).
-pub fn parse_bvh(text: &str, file: &str) -> Result<Bvh, ImportError> {
-    let lines: Vec<&str> = text.lines().collect();
-    let motion_at = lines
+/// The 0-based index of the `MOTION` line.
+fn find_motion(lines: &[&str], file: &str) -> Result<usize, ImportError> {
+    lines
         .iter()
         .position(|l| l.trim().eq_ignore_ascii_case("MOTION"))
         .ok_or_else(|| {
@@ -357,7 +356,16 @@ pub fn parse_bvh(text: &str, file: &str) -> Result<Bvh, ImportError> {
                 lines.len().max(1),
                 "no MOTION section (a BVH file is HIERARCHY, then MOTION; truncated?)",
             )
-        })?;
+        })
+}
+
+/// The `HIERARCHY` section (the lines before `MOTION`, at 0-based `motion_at`): the joints
+/// and the total number of channels.
+fn parse_hierarchy(
+    lines: &[&str],
+    motion_at: usize,
+    file: &str,
+) -> Result<(Vec<BvhJoint>, usize), ImportError> {
     let mut t = Tokens::new(file, &lines[..motion_at]);
     t.last_line = motion_at + 1;
     t.expect("HIERARCHY")?;
@@ -372,51 +380,153 @@ pub fn parse_bvh(text: &str, file: &str) -> Result<Bvh, ImportError> {
             format!("`{w}` after the root joint's closing brace: one ROOT per file, then MOTION"),
         ));
     }
-    // MOTION: Frames: N, Frame Time: dt, N rows.
-    let mut k = motion_at + 1;
-    let mut header = |key: &str| -> Result<(String, usize), ImportError> {
-        while k < lines.len() && lines[k].trim().is_empty() {
-            k += 1;
+    Ok((joints, n_channels))
+}
+
+/// What the `MOTION` section's two header lines say.
+struct MotionHeader {
+    /// `Frames: N`.
+    n_frames: usize,
+    /// The 1-based line of `Frames:`.
+    frames_line: usize,
+    /// `Frame Time: dt`, s.
+    frame_time: f64,
+    /// The frame time as written.
+    frame_time_text: String,
+    /// The 1-based line of `Frame Time:`.
+    frame_time_line: usize,
+    /// The 0-based index of the line after `Frame Time:` (where the rows start).
+    rows_from: usize,
+}
+
+/// The next non-blank line from 0-based index `*k` on, which must start with `key` (any case):
+/// the rest of it, trimmed, and its 1-based line; `*k` moves past it.
+fn motion_header_line(
+    lines: &[&str],
+    k: &mut usize,
+    key: &str,
+    file: &str,
+) -> Result<(String, usize), ImportError> {
+    while *k < lines.len() && lines[*k].trim().is_empty() {
+        *k += 1;
+    }
+    let l = lines.get(*k).ok_or_else(|| {
+        ImportError::at(
+            file,
+            lines.len(),
+            format!("the file ends where `{key}` was expected (truncated?)"),
+        )
+    })?;
+    let ln = *k + 1;
+    *k += 1;
+    let lower = l.trim().to_ascii_lowercase();
+    match lower.strip_prefix(&key.to_ascii_lowercase()) {
+        Some(v) => Ok((v.trim().to_string(), ln)),
+        None => Err(ImportError::at(
+            file,
+            ln,
+            format!("expected `{key}`, found `{}`", l.trim()),
+        )),
+    }
+}
+
+impl MotionHeader {
+    /// `Frames: N` and `Frame Time: dt` after the `MOTION` line (0-based `motion_at`).
+    fn parse(lines: &[&str], motion_at: usize, file: &str) -> Result<MotionHeader, ImportError> {
+        let mut k = motion_at + 1;
+        let (nf, nfl) = motion_header_line(lines, &mut k, "Frames:", file)?;
+        let n_frames: usize = nf
+            .parse()
+            .map_err(|_| ImportError::at(file, nfl, format!("Frames: `{nf}` is not a count")))?;
+        let (ft, ftl) = motion_header_line(lines, &mut k, "Frame Time:", file)?;
+        let frame_time = match ft.parse::<f64>() {
+            Ok(v) if v.is_finite() && v > 0.0 => v,
+            _ => {
+                return Err(ImportError::at(
+                    file,
+                    ftl,
+                    format!("Frame Time: `{ft}` is not a positive number of seconds"),
+                ))
+            }
+        };
+        Ok(MotionHeader {
+            n_frames,
+            frames_line: nfl,
+            frame_time,
+            frame_time_text: ft,
+            frame_time_line: ftl,
+            rows_from: k,
+        })
+    }
+}
+
+/// One frame's row `l` on 1-based line `ln` (`frame`: its 1-based number; `last_line`: the
+/// file's last line): one finite number per channel.
+fn parse_frame_row(
+    l: &str,
+    ln: usize,
+    frame: usize,
+    last_line: bool,
+    joints: &[BvhJoint],
+    n_channels: usize,
+    file: &str,
+) -> Result<Vec<f64>, ImportError> {
+    let words: Vec<&str> = l.split_whitespace().collect();
+    if words.len() != n_channels {
+        return Err(ImportError::at(
+            file,
+            ln,
+            format!(
+                "frame {frame}: {} values, but the hierarchy has {n_channels} channels{}",
+                words.len(),
+                if last_line && words.len() < n_channels {
+                    " (the last frame is cut short: truncated file?)"
+                } else {
+                    ""
+                }
+            ),
+        ));
+    }
+    let mut row = Vec::with_capacity(n_channels);
+    for (c, w) in words.iter().enumerate() {
+        match w.parse::<f64>() {
+            Ok(v) if v.is_finite() => row.push(v),
+            _ => {
+                let j = joints
+                    .iter()
+                    .rev()
+                    .find(|j| j.first_channel <= c)
+                    .map(|j| j.name.as_str())
+                    .unwrap_or("?");
+                return Err(ImportError::at(
+                    file,
+                    ln,
+                    format!(
+                        "frame {frame}, channel {} ({j}): `{w}` is not a finite number",
+                        c + 1
+                    ),
+                ));
+            }
         }
-        let l = lines.get(k).ok_or_else(|| {
-            ImportError::at(
-                file,
-                lines.len(),
-                format!("the file ends where `{key}` was expected (truncated?)"),
-            )
-        })?;
-        let ln = k + 1;
-        k += 1;
-        let lower = l.trim().to_ascii_lowercase();
-        match lower.strip_prefix(&key.to_ascii_lowercase()) {
-            Some(v) => Ok((v.trim().to_string(), ln)),
-            None => Err(ImportError::at(
-                file,
-                ln,
-                format!("expected `{key}`, found `{}`", l.trim()),
-            )),
-        }
-    };
-    let (nf, nfl) = header("Frames:")?;
-    let n_frames: usize = nf
-        .parse()
-        .map_err(|_| ImportError::at(file, nfl, format!("Frames: `{nf}` is not a count")))?;
-    let (ft, ftl) = header("Frame Time:")?;
-    let frame_time = match ft.parse::<f64>() {
-        Ok(v) if v.is_finite() && v > 0.0 => v,
-        _ => {
-            return Err(ImportError::at(
-                file,
-                ftl,
-                format!("Frame Time: `{ft}` is not a positive number of seconds"),
-            ))
-        }
-    };
+    }
+    Ok(row)
+}
+
+/// The frame rows after the MOTION header: the rows and the 1-based line of each, no more
+/// than `Frames:` says.
+fn parse_frames(
+    lines: &[&str],
+    header: &MotionHeader,
+    joints: &[BvhJoint],
+    n_channels: usize,
+    file: &str,
+) -> Result<(Vec<Vec<f64>>, Vec<usize>), ImportError> {
+    let (n_frames, nfl) = (header.n_frames, header.frames_line);
     // Never allocate from the header's count: the rows grow as they are read (a file saying
     // `Frames: 4000000000` holds what it holds).
     let mut frames = Vec::new();
     let mut frame_lines = Vec::new();
-    for (i, l) in lines.iter().enumerate().skip(k) {
+    for (i, l) in lines.iter().enumerate().skip(header.rows_from) {
         if l.trim().is_empty() {
             continue;
         }
@@ -428,77 +538,63 @@ pub fn parse_bvh(text: &str, file: &str) -> Result<Bvh, ImportError> {
                 format!("more frames than `Frames: {n_frames}` (line {nfl}) says"),
             ));
         }
-        let words: Vec<&str> = l.split_whitespace().collect();
-        if words.len() != n_channels {
-            return Err(ImportError::at(
-                file,
-                ln,
-                format!(
-                    "frame {}: {} values, but the hierarchy has {n_channels} channels{}",
-                    frames.len() + 1,
-                    words.len(),
-                    if i + 1 == lines.len() && words.len() < n_channels {
-                        " (the last frame is cut short: truncated file?)"
-                    } else {
-                        ""
-                    }
-                ),
-            ));
-        }
-        let mut row = Vec::with_capacity(n_channels);
-        for (c, w) in words.iter().enumerate() {
-            match w.parse::<f64>() {
-                Ok(v) if v.is_finite() => row.push(v),
-                _ => {
-                    let j = joints
-                        .iter()
-                        .rev()
-                        .find(|j| j.first_channel <= c)
-                        .map(|j| j.name.as_str())
-                        .unwrap_or("?");
-                    return Err(ImportError::at(
-                        file,
-                        ln,
-                        format!(
-                            "frame {}, channel {} ({j}): `{w}` is not a finite number",
-                            frames.len() + 1,
-                            c + 1
-                        ),
-                    ));
-                }
-            }
-        }
-        frames.push(row);
+        let last_line = i + 1 == lines.len();
+        let frame = frames.len() + 1;
+        frames.push(parse_frame_row(
+            l, ln, frame, last_line, joints, n_channels, file,
+        )?);
         frame_lines.push(ln);
     }
-    if frames.len() < n_frames {
+    Ok((frames, frame_lines))
+}
+
+/// As many frames as `Frames:` says, at least one, and the last one's time finite.
+fn check_frames(
+    frames: usize,
+    header: &MotionHeader,
+    n_lines: usize,
+    file: &str,
+) -> Result<(), ImportError> {
+    let (n_frames, nfl) = (header.n_frames, header.frames_line);
+    if frames < n_frames {
         return Err(ImportError::at(
             file,
-            lines.len(),
+            n_lines,
             format!(
-                "{} frames, but `Frames: {n_frames}` (line {nfl}) says more (truncated file?)",
-                frames.len()
+                "{frames} frames, but `Frames: {n_frames}` (line {nfl}) says more (truncated file?)"
             ),
         ));
     }
-    if frames.is_empty() {
+    if frames == 0 {
         return Err(ImportError::at(file, nfl, "no frames"));
     }
-    let last_time = frame_time * (frames.len() - 1) as f64;
+    let last_time = header.frame_time * (frames - 1) as f64;
     if !last_time.is_finite() {
         return Err(ImportError::at(
             file,
-            ftl,
+            header.frame_time_line,
             format!(
-                "Frame Time: {ft} s over {} frames ends past the largest number of seconds",
-                frames.len()
+                "Frame Time: {} s over {frames} frames ends past the largest number of seconds",
+                header.frame_time_text
             ),
         ));
     }
+    Ok(())
+}
+
+/// Parse the text of a BVH file named `file` (for messages).
+pub fn parse_bvh(text: &str, file: &str) -> Result<Bvh, ImportError> {
+    let lines: Vec<&str> = text.lines().collect();
+    let motion_at = find_motion(&lines, file)?;
+    let (joints, n_channels) = parse_hierarchy(&lines, motion_at, file)?;
+    // MOTION: Frames: N, Frame Time: dt, N rows.
+    let header = MotionHeader::parse(&lines, motion_at, file)?;
+    let (frames, frame_lines) = parse_frames(&lines, &header, &joints, n_channels, file)?;
+    check_frames(frames.len(), &header, lines.len(), file)?;
     Ok(Bvh {
         file: file.to_string(),
         joints,
-        frame_time,
+        frame_time: header.frame_time,
         frames,
         frame_lines,
     })
