@@ -7,9 +7,9 @@ use nalgebra::DMatrix;
 use serde_json::{json, Value};
 use soma::dynamics::{
     energy, forward_dynamics_aba, forward_dynamics_crba, inverse_dynamics, mass_matrix_crba,
-    nonlinear_effects, power, Forces, Workspace,
+    nonlinear_effects, power, Energy, Forces, Power, Workspace,
 };
-use soma::kinematics::{coordinate_names, momenta};
+use soma::kinematics::{coordinate_names, momenta, Momenta};
 use soma::model::Model;
 use soma::pose::Pose;
 use std::fmt::Write;
@@ -95,14 +95,27 @@ fn ensure_finite(model: &Model, pose: &Pose, what: &str, values: &[f64]) -> Resu
     }
 }
 
-/// `soma dynamics`: M, f and ẏ (the equations of motion M ẏ = f at the state), and each body's
-/// accelerations.
-pub fn dynamics(
-    model: &Model,
-    pose: &Pose,
-    file: &str,
-    format: Format,
-) -> Result<String, CliError> {
+/// The equations of motion M ẏ = f at a state, and the energy, power and momenta there (SI).
+struct Solved {
+    /// The speeds' names, length dof.
+    names: Vec<String>,
+    /// M, dof x dof (CRBA).
+    mass: DMatrix<f64>,
+    /// f = τ - C(q, y), length dof.
+    f: Vec<f64>,
+    /// ẏ by the articulated body algorithm, length dof.
+    ydot: Vec<f64>,
+    /// The largest |ẏ_ABA - ẏ_CRBA|.
+    agreement: f64,
+    energy: Energy,
+    power: Power,
+    momenta: Momenta,
+    /// The workspace of the last evaluation: its kinematics has each body's accelerations.
+    ws: Workspace,
+}
+
+/// M, f and ẏ at the state (f and ẏ checked finite), then the energy, power and momenta.
+fn solve(model: &Model, pose: &Pose) -> Result<Solved, CliError> {
     let dof = model.layout().dof();
     let zeros = vec![0.0; dof];
     let y = pose.speeds.as_deref().unwrap_or(&zeros);
@@ -129,43 +142,87 @@ pub fn dynamics(
         .iter()
         .zip(&ydot_crba)
         .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-    let e = energy(model, &pose.gravity, &ws)?;
-    let p = power(model, y, &forces, &ws)?;
-    let mo = momenta(model, &ws.kin);
-    let names = coordinate_names(model);
-    let kin = &ws.kin;
+    let energy = energy(model, &pose.gravity, &ws)?;
+    let power = power(model, y, &forces, &ws)?;
+    let momenta = momenta(model, &ws.kin);
+    Ok(Solved {
+        names: coordinate_names(model),
+        mass,
+        f,
+        ydot,
+        agreement,
+        energy,
+        power,
+        momenta,
+        ws,
+    })
+}
+
+/// `soma dynamics`: M, f and ẏ (the equations of motion M ẏ = f at the state), and each body's
+/// accelerations.
+pub fn dynamics(
+    model: &Model,
+    pose: &Pose,
+    file: &str,
+    format: Format,
+) -> Result<String, CliError> {
+    let d = solve(model, pose)?;
     if format == Format::Json {
-        let bodies: Vec<Value> = model
-            .bodies()
-            .iter()
-            .enumerate()
-            .map(|(i, b)| {
-                json!({
-                    "number": b.number,
-                    "name": b.name,
-                    "angular_velocity": v3(&kin.w_0K_0[i], 1.0),
-                    "angular_acceleration": v3(&kin.alpha_0K_0[i], 1.0),
-                    "mass_center_acceleration": v3(&kin.a_OGk_0[i], 1.0),
-                })
-            })
-            .collect();
-        return Ok(pretty(&json!({
-            "model": model.name(),
-            "state": file,
-            "coordinates": names,
-            "mass_matrix": rows(&mass),
-            "forces": f,
-            "accelerations": ydot,
-            "aba_crba_max_difference": agreement,
-            "bodies": bodies,
-            "kinetic_energy": e.kinetic,
-            "potential_energy": e.potential,
-            "power": {"gravity": p.gravity, "applied": p.applied, "external": p.external},
-            "linear_momentum": v3(&mo.linear, 1.0),
-            "angular_momentum": v3(&mo.angular_about_mass_center, 1.0),
-            "gravity": v3(&pose.gravity, 1.0),
-        })));
+        return Ok(dynamics_json(model, pose, file, &d));
     }
+    Ok(dynamics_text(model, pose, file, &d))
+}
+
+/// The JSON of `soma dynamics` (keys in docs/cli-json.md).
+fn dynamics_json(model: &Model, pose: &Pose, file: &str, d: &Solved) -> String {
+    let kin = &d.ws.kin;
+    let bodies: Vec<Value> = model
+        .bodies()
+        .iter()
+        .enumerate()
+        .map(|(i, b)| {
+            json!({
+                "number": b.number,
+                "name": b.name,
+                "angular_velocity": v3(&kin.w_0K_0[i], 1.0),
+                "angular_acceleration": v3(&kin.alpha_0K_0[i], 1.0),
+                "mass_center_acceleration": v3(&kin.a_OGk_0[i], 1.0),
+            })
+        })
+        .collect();
+    pretty(&json!({
+        "model": model.name(),
+        "state": file,
+        "coordinates": d.names,
+        "mass_matrix": rows(&d.mass),
+        "forces": d.f,
+        "accelerations": d.ydot,
+        "aba_crba_max_difference": d.agreement,
+        "bodies": bodies,
+        "kinetic_energy": d.energy.kinetic,
+        "potential_energy": d.energy.potential,
+        "power": {"gravity": d.power.gravity, "applied": d.power.applied, "external": d.power.external},
+        "linear_momentum": v3(&d.momenta.linear, 1.0),
+        "angular_momentum": v3(&d.momenta.angular_about_mass_center, 1.0),
+        "gravity": v3(&pose.gravity, 1.0),
+    }))
+}
+
+/// The text of `soma dynamics`: the speeds' f and ẏ, the bodies' accelerations, the energy and
+/// power, and M.
+fn dynamics_text(model: &Model, pose: &Pose, file: &str, d: &Solved) -> String {
+    let Solved {
+        names,
+        mass,
+        f,
+        ydot,
+        agreement,
+        energy: e,
+        power: p,
+        ..
+    } = d;
+    let dof = model.layout().dof();
+    let kin = &d.ws.kin;
     let mut s = String::new();
     let _ = writeln!(s, "Dynamics of {} in the state of {file}", model.name());
     let _ = writeln!(
@@ -239,7 +296,7 @@ pub fn dynamics(
             .collect();
         let _ = writeln!(s, "{}", row.join(" "));
     }
-    Ok(s)
+    s
 }
 
 /// `soma inverse`: the joint moments (and the root's residual force and moment) that produce the
