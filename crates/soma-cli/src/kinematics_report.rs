@@ -10,9 +10,9 @@ use nalgebra::{DMatrix, Matrix3, Vector3};
 use serde_json::{json, Value};
 use soma::kinematics::{
     coordinate_names, momenta, partial_angular_velocities, update_positions, update_velocities,
-    Data, KinematicsError,
+    Data, KinematicsError, Momenta,
 };
-use soma::model::Model;
+use soma::model::{Body, Model};
 use soma::pose::Pose;
 use soma::units::UnitSystem;
 use std::fmt::Write;
@@ -70,6 +70,27 @@ fn landmark_positions(model: &Model, data: &Data) -> Vec<(String, usize, Vector3
         .collect()
 }
 
+/// A pose's kinematics, with the unit names and factors (from SI) of its report.
+struct PoseKinematics {
+    data: Data,
+    momenta: Momenta,
+    /// Whether the pose has speeds (else the velocities and momenta are not shown).
+    moving: bool,
+    n: Names,
+    mass_u: &'static str,
+    /// The length factor.
+    lf: f64,
+    /// The mass factor.
+    mf: f64,
+    /// The energy factor (slug ft^2/s^2 = ft lbf: the inertia factor).
+    ef: f64,
+    /// (name, body, position in R, m) of each landmark.
+    landmarks: Vec<(String, usize, Vector3<f64>)>,
+}
+
+/// `soma kinematics`: each body's orientation, origin, mass centre (and, with speeds, angular
+/// velocity and mass-centre velocity) in R, the whole body's mass centre and momenta, and the
+/// landmarks.
 pub fn kinematics(
     model: &Model,
     pose: &Pose,
@@ -78,62 +99,94 @@ pub fn kinematics(
     format: Format,
 ) -> Result<String, KinematicsError> {
     let data = evaluate(model, pose)?;
-    let m = momenta(model, &data);
-    let moving = pose.speeds.is_some();
-    let n = names(u);
-    let (lf, mf) = (u.length(), u.mass());
-    // slug ft^2/s^2 = ft lbf: the energy factor is the inertia factor.
-    let ef = u.inertia();
-    let (mass_u, _, _) = u.names();
-    let landmarks = landmark_positions(model, &data);
+    let k = PoseKinematics {
+        momenta: momenta(model, &data),
+        moving: pose.speeds.is_some(),
+        n: names(u),
+        mass_u: u.names().0,
+        lf: u.length(),
+        mf: u.mass(),
+        // slug ft^2/s^2 = ft lbf: the energy factor is the inertia factor.
+        ef: u.inertia(),
+        landmarks: landmark_positions(model, &data),
+        data,
+    };
     if format == Format::Json {
-        let opt = |v: Value| if moving { v } else { Value::Null };
-        let bodies: Vec<Value> = model
-            .bodies()
-            .iter()
-            .enumerate()
-            .map(|(i, b)| {
-                json!({
-                    "number": b.number,
-                    "name": b.name,
-                    "S_0K": m3(&data.S_0K[i], 1.0),
-                    "origin": v3(&data.p_OOk_0[i], lf),
-                    "mass_center": v3(&data.p_OGk_0[i], lf),
-                    "angular_velocity": opt(v3(&data.w_0K_0[i], 1.0)),
-                    "mass_center_velocity": opt(v3(&data.v_OGk_0[i], lf)),
-                })
-            })
-            .collect();
-        let lms: Vec<Value> = landmarks
-            .iter()
-            .map(|(name, body, p)| json!({"name": name, "body": body, "position": v3(p, lf)}))
-            .collect();
-        return Ok(pretty(&json!({
-            "model": model.name(),
-            "pose": file,
-            "units": {
-                "length": n.length,
-                "mass": mass_u,
-                "angle": "rad",
-                "velocity": n.velocity,
-                "angular_velocity": "rad/s",
-                "linear_momentum": n.linear_momentum,
-                "angular_momentum": n.angular_momentum,
-                "kinetic_energy": n.energy,
-            },
-            "total_mass": model.total_mass() * mf,
-            "q": pose.q,
-            "speeds": pose.speeds,
-            "bodies": bodies,
-            "mass_center": v3(&m.p_OG_0, lf),
-            "mass_center_velocity": opt(v3(&m.v_OG_0, lf)),
-            "linear_momentum": opt(v3(&m.linear, mf * lf)),
-            "angular_momentum": opt(v3(&m.angular_about_mass_center, ef)),
-            "kinetic_energy": opt(json!(m.kinetic_energy * ef)),
-            "landmarks": lms,
-        })));
+        return Ok(kinematics_json(model, pose, file, &k));
     }
     let mut s = String::new();
+    kinematics_heading(&mut s, model, file, &k);
+    for (i, b) in model.bodies().iter().enumerate() {
+        body_text(&mut s, b, i, &k);
+    }
+    whole_body_text(&mut s, model, &k);
+    Ok(s)
+}
+
+/// The JSON of `soma kinematics` (keys in docs/cli-json.md).
+fn kinematics_json(model: &Model, pose: &Pose, file: &str, k: &PoseKinematics) -> String {
+    let PoseKinematics {
+        data,
+        momenta: m,
+        moving,
+        n,
+        mass_u,
+        lf,
+        mf,
+        ef,
+        landmarks,
+    } = k;
+    let (moving, lf, mf, ef) = (*moving, *lf, *mf, *ef);
+    let opt = |v: Value| if moving { v } else { Value::Null };
+    let bodies: Vec<Value> = model
+        .bodies()
+        .iter()
+        .enumerate()
+        .map(|(i, b)| {
+            json!({
+                "number": b.number,
+                "name": b.name,
+                "S_0K": m3(&data.S_0K[i], 1.0),
+                "origin": v3(&data.p_OOk_0[i], lf),
+                "mass_center": v3(&data.p_OGk_0[i], lf),
+                "angular_velocity": opt(v3(&data.w_0K_0[i], 1.0)),
+                "mass_center_velocity": opt(v3(&data.v_OGk_0[i], lf)),
+            })
+        })
+        .collect();
+    let lms: Vec<Value> = landmarks
+        .iter()
+        .map(|(name, body, p)| json!({"name": name, "body": body, "position": v3(p, lf)}))
+        .collect();
+    pretty(&json!({
+        "model": model.name(),
+        "pose": file,
+        "units": {
+            "length": n.length,
+            "mass": mass_u,
+            "angle": "rad",
+            "velocity": n.velocity,
+            "angular_velocity": "rad/s",
+            "linear_momentum": n.linear_momentum,
+            "angular_momentum": n.angular_momentum,
+            "kinetic_energy": n.energy,
+        },
+        "total_mass": model.total_mass() * mf,
+        "q": pose.q,
+        "speeds": pose.speeds,
+        "bodies": bodies,
+        "mass_center": v3(&m.p_OG_0, lf),
+        "mass_center_velocity": opt(v3(&m.v_OG_0, lf)),
+        "linear_momentum": opt(v3(&m.linear, mf * lf)),
+        "angular_momentum": opt(v3(&m.angular_about_mass_center, ef)),
+        "kinetic_energy": opt(json!(m.kinetic_energy * ef)),
+        "landmarks": lms,
+    }))
+}
+
+/// The report's first two lines: the model, the pose, the frame and the units.
+fn kinematics_heading(s: &mut String, model: &Model, file: &str, k: &PoseKinematics) {
+    let (moving, n) = (k.moving, &k.n);
     let _ = writeln!(
         s,
         "Kinematics of {} in the posture of {file}{}",
@@ -154,41 +207,61 @@ pub fn kinematics(
             String::new()
         }
     );
-    for (i, b) in model.bodies().iter().enumerate() {
-        let _ = writeln!(
-            s,
-            "\n{:>3}  {}  [lower body {}, joint {}]",
-            b.number, b.name, b.lower, b.joint
-        );
-        let mut rows = String::new();
-        matrix_text(&mut rows, &data.S_0K[i], 1.0, 5, "");
-        let right = [
-            format!("origin Ok         {}", vec_text(&data.p_OOk_0[i], lf, 4)),
-            format!("mass centre Gk    {}", vec_text(&data.p_OGk_0[i], lf, 4)),
-            if moving {
-                format!("angular velocity  {}", vec_text(&data.w_0K_0[i], 1.0, 4))
-            } else {
-                String::new()
-            },
-            if moving {
-                format!("velocity of Gk    {}", vec_text(&data.v_OGk_0[i], lf, 4))
-            } else {
-                String::new()
-            },
-        ];
-        let rows: Vec<&str> = rows.lines().collect();
-        for (r, text) in right.iter().enumerate() {
-            let left = match (r, rows.get(r)) {
-                (0, Some(row)) => format!("S_0K {row}"),
-                (_, Some(row)) => format!("     {row}"),
-                _ => String::new(),
-            };
-            let line = format!("     {left:<39}  {text}");
-            if !line.trim().is_empty() {
-                let _ = writeln!(s, "{}", line.trim_end());
-            }
+}
+
+/// Body `b`'s block (index `i`): S_0K beside its origin, mass centre and velocities.
+fn body_text(s: &mut String, b: &Body, i: usize, k: &PoseKinematics) {
+    let (data, moving, lf) = (&k.data, k.moving, k.lf);
+    let _ = writeln!(
+        s,
+        "\n{:>3}  {}  [lower body {}, joint {}]",
+        b.number, b.name, b.lower, b.joint
+    );
+    let mut rows = String::new();
+    matrix_text(&mut rows, &data.S_0K[i], 1.0, 5, "");
+    let right = [
+        format!("origin Ok         {}", vec_text(&data.p_OOk_0[i], lf, 4)),
+        format!("mass centre Gk    {}", vec_text(&data.p_OGk_0[i], lf, 4)),
+        if moving {
+            format!("angular velocity  {}", vec_text(&data.w_0K_0[i], 1.0, 4))
+        } else {
+            String::new()
+        },
+        if moving {
+            format!("velocity of Gk    {}", vec_text(&data.v_OGk_0[i], lf, 4))
+        } else {
+            String::new()
+        },
+    ];
+    let rows: Vec<&str> = rows.lines().collect();
+    for (r, text) in right.iter().enumerate() {
+        let left = match (r, rows.get(r)) {
+            (0, Some(row)) => format!("S_0K {row}"),
+            (_, Some(row)) => format!("     {row}"),
+            _ => String::new(),
+        };
+        let line = format!("     {left:<39}  {text}");
+        if !line.trim().is_empty() {
+            let _ = writeln!(s, "{}", line.trim_end());
         }
     }
+}
+
+/// The whole body's mass, mass centre (and, with speeds, momenta and kinetic energy), and
+/// the landmarks.
+fn whole_body_text(s: &mut String, model: &Model, k: &PoseKinematics) {
+    let PoseKinematics {
+        momenta: m,
+        moving,
+        n,
+        mass_u,
+        lf,
+        mf,
+        ef,
+        landmarks,
+        ..
+    } = k;
+    let (moving, lf, mf, ef) = (*moving, *lf, *mf, *ef);
     let _ = writeln!(s, "\nwhole body");
     let _ = writeln!(
         s,
@@ -229,11 +302,10 @@ pub fn kinematics(
     }
     if !landmarks.is_empty() {
         let _ = writeln!(s, "\nlandmarks (positions in R, {})", n.length);
-        for (name, body, p) in &landmarks {
+        for (name, body, p) in landmarks.iter() {
             let _ = writeln!(s, "    {name:<18} body {body:>2}  {}", vec_text(p, lf, 4));
         }
     }
-    Ok(s)
 }
 
 /// The symbol of the block of the partial angular velocity array in body k's rows for speed
