@@ -5,7 +5,9 @@
 use crate::export::write_atomically;
 use crate::{CliError, Format};
 use serde_json::json;
-use soma::inverse_motion::{inverse_dynamics_of_motion, InverseSettings, DEFAULT_CUTOFF_HZ};
+use soma::inverse_motion::{
+    inverse_dynamics_of_motion, InverseMotion, InverseSettings, DEFAULT_CUTOFF_HZ,
+};
 use soma::io::import::load_c3d;
 use soma::io::import::load_trc;
 use soma::io::import::BvhAxes;
@@ -90,6 +92,35 @@ pub fn inverse_motion(
     format: Format,
 ) -> Result<String, CliError> {
     let motion = load_motion(model, Path::new(file), &args.options()?)?;
+    let settings = inverse_settings(model, cutoff, no_filter, loads_from)?;
+    let r = inverse_dynamics_of_motion(model, &motion, &settings)
+        .map_err(|e| CliError(format!("{file}: {e}")))?;
+    if let Some(o) = output {
+        write_atomically(Path::new(o), r.moments_csv(model).as_bytes())?;
+    }
+    let summary = MotionSummary {
+        model,
+        file,
+        motion: &motion,
+        peaks: r.peaks(),
+        r: &r,
+        settings: &settings,
+        loads_from,
+        output,
+    };
+    if format == Format::Json {
+        return Ok(summary.json());
+    }
+    Ok(summary.text())
+}
+
+/// The filter of `--cutoff` / `--no-filter`, and the gravity and loads of `--loads-from`.
+fn inverse_settings(
+    model: &Model,
+    cutoff: Option<f64>,
+    no_filter: bool,
+    loads_from: Option<&str>,
+) -> Result<InverseSettings, CliError> {
     let mut settings = InverseSettings {
         cutoff_hz: if no_filter {
             None
@@ -118,20 +149,37 @@ pub fn inverse_motion(
         settings.gravity = s.setup.gravity;
         settings.loads = s.setup.loads.clone();
     }
-    let r = inverse_dynamics_of_motion(model, &motion, &settings)
-        .map_err(|e| CliError(format!("{file}: {e}")))?;
-    if let Some(o) = output {
-        write_atomically(Path::new(o), r.moments_csv(model).as_bytes())?;
-    }
-    let peaks = r.peaks();
-    let filter = match settings.cutoff_hz {
-        Some(fc) => format!(
-            "zero-lag 4th-order Butterworth low-pass, cut-off {fc} Hz (2nd order forward and back, Winter's correction); rates by central differences"
-        ),
-        None => "none; rates by central differences of the raw samples".to_string(),
-    };
-    let (t0, t1) = (r.time_s[0], r.time_s[r.time_s.len() - 1]);
-    if format == Format::Json {
+    Ok(settings)
+}
+
+/// What the summary of `soma inverse --motion` shows.
+struct MotionSummary<'a> {
+    model: &'a Model,
+    file: &'a str,
+    motion: &'a Motion,
+    r: &'a InverseMotion,
+    /// (peak magnitude, its time s) of the root force and of each joint's moment, index the
+    /// body number.
+    peaks: Vec<(f64, f64)>,
+    settings: &'a InverseSettings,
+    loads_from: Option<&'a str>,
+    output: Option<&'a str>,
+}
+
+impl MotionSummary<'_> {
+    /// The JSON summary (keys in docs/cli-json.md).
+    fn json(&self) -> String {
+        let MotionSummary {
+            model,
+            file,
+            motion,
+            r,
+            peaks,
+            settings,
+            output,
+            ..
+        } = self;
+        let (t0, t1) = (r.time_s[0], r.time_s[r.time_s.len() - 1]);
         let joints: Vec<_> = model
             .bodies()
             .iter()
@@ -154,59 +202,81 @@ pub fn inverse_motion(
             "root_force_peak_at_s": peaks[0].1,
             "joints": joints,
         });
-        return Ok(serde_json::to_string_pretty(&v).unwrap_or_default() + "\n");
+        serde_json::to_string_pretty(&v).unwrap_or_default() + "\n"
     }
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "Inverse dynamics of {} over the motion {file}",
-        model.name()
-    );
-    let _ = writeln!(s, "source:   {}", motion.source);
-    let _ = writeln!(
-        s,
-        "samples:  {} from {t0:.6} s to {t1:.6} s ({:.3} Hz)",
-        r.time_s.len(),
-        r.sample_hz
-    );
-    let _ = writeln!(s, "filter:   {filter}");
-    let _ = writeln!(
-        s,
-        "loads:    gravity ({}, {}, {}) m/s^2; {} external load(s){}",
-        settings.gravity.x,
-        settings.gravity.y,
-        settings.gravity.z,
-        settings.loads.len(),
-        loads_from
-            .map(|l| format!(" from scenario {l}"))
-            .unwrap_or_default()
-    );
-    let _ = writeln!(
-        s,
-        "moments:  {}",
-        match output {
-            Some(o) => format!("{o} (time_s, root.fx_N.., <joint>.mx_Nm..: docs/motion-import.md)"),
-            None => "not written (-o FILE writes the CSV)".into(),
-        }
-    );
-    let _ = writeln!(
-        s,
-        "\nroot residual force (N):  peak {:.4} at t = {:.6} s",
-        peaks[0].0, peaks[0].1
-    );
-    let _ = writeln!(
-        s,
-        "peak |moment| per joint (N m; the pelvis joint: the root residual moment):"
-    );
-    for b in model.bodies() {
-        let (p, t) = peaks[b.number];
+
+    /// The text summary.
+    fn text(&self) -> String {
+        let MotionSummary {
+            model,
+            file,
+            motion,
+            r,
+            peaks,
+            settings,
+            loads_from,
+            output,
+        } = self;
+        let filter = match settings.cutoff_hz {
+            Some(fc) => format!(
+                "zero-lag 4th-order Butterworth low-pass, cut-off {fc} Hz (2nd order forward and back, Winter's correction); rates by central differences"
+            ),
+            None => "none; rates by central differences of the raw samples".to_string(),
+        };
+        let (t0, t1) = (r.time_s[0], r.time_s[r.time_s.len() - 1]);
+        let mut s = String::new();
         let _ = writeln!(
             s,
-            "  {:>2}  {:<16} {:>12.4} at t = {:.6} s",
-            b.number, b.joint, p, t
+            "Inverse dynamics of {} over the motion {file}",
+            model.name()
         );
+        let _ = writeln!(s, "source:   {}", motion.source);
+        let _ = writeln!(
+            s,
+            "samples:  {} from {t0:.6} s to {t1:.6} s ({:.3} Hz)",
+            r.time_s.len(),
+            r.sample_hz
+        );
+        let _ = writeln!(s, "filter:   {filter}");
+        let _ = writeln!(
+            s,
+            "loads:    gravity ({}, {}, {}) m/s^2; {} external load(s){}",
+            settings.gravity.x,
+            settings.gravity.y,
+            settings.gravity.z,
+            settings.loads.len(),
+            loads_from
+                .map(|l| format!(" from scenario {l}"))
+                .unwrap_or_default()
+        );
+        let _ = writeln!(
+            s,
+            "moments:  {}",
+            match output {
+                Some(o) =>
+                    format!("{o} (time_s, root.fx_N.., <joint>.mx_Nm..: docs/motion-import.md)"),
+                None => "not written (-o FILE writes the CSV)".into(),
+            }
+        );
+        let _ = writeln!(
+            s,
+            "\nroot residual force (N):  peak {:.4} at t = {:.6} s",
+            peaks[0].0, peaks[0].1
+        );
+        let _ = writeln!(
+            s,
+            "peak |moment| per joint (N m; the pelvis joint: the root residual moment):"
+        );
+        for b in model.bodies() {
+            let (p, t) = peaks[b.number];
+            let _ = writeln!(
+                s,
+                "  {:>2}  {:<16} {:>12.4} at t = {:.6} s",
+                b.number, b.joint, p, t
+            );
+        }
+        s
     }
-    Ok(s)
 }
 
 /// The soma `.mot` of a motion: the columns `soma simulate` writes (root_tx.. in OpenSim
