@@ -286,6 +286,18 @@ pub struct Posture<'a> {
     pub p_OOk_0: &'a [Vector3<f64>],
 }
 
+/// The inertia about a point given by `--about`: the point's label and position in R (m),
+/// the inertia matrix there and its principal moments and axes.
+struct AboutPoint {
+    label: String,
+    q: Vector3<f64>,
+    i: Inertia,
+    pr: Principal,
+}
+
+/// `soma inertia`: the whole body's mass, mass centre, inertia and principal axes, in the
+/// reference configuration or in `posture`, and each segment's mass and positions; with
+/// `about`, the inertia about that point too.
 pub fn inertia(
     model: &Model,
     about: Option<&str>,
@@ -297,63 +309,82 @@ pub fn inertia(
         Some(p) => WholeBody::from_placements(model, p.S_0K, p.p_OOk_0)?,
         None => WholeBody::reference(model)?,
     };
-    let (mu, lu, iu) = u.names();
-    let p = &whole.properties;
     let about = match about {
         Some(a) => {
             let (label, q) = parse_point(a, &whole, u)?;
             let i = whole.inertia_about(&q);
             let pr = i.principal()?;
-            Some((label, q, i, pr))
+            Some(AboutPoint { label, q, i, pr })
         }
         None => None,
     };
     if format == Format::Json {
-        let segments: Vec<Value> = whole
-            .segments
-            .iter()
-            .zip(model.bodies())
-            .map(|(s, b)| {
-                json!({
-                    "number": b.number,
-                    "name": b.name,
-                    "lower_body": b.lower,
-                    "mass": s.mass * u.mass(),
-                    "origin": v3(&s.origin, u.length()),
-                    "mass_center": v3(&s.mass_center, u.length()),
-                })
-            })
-            .collect();
-        let mut v = json!({
-            "model": model.name(),
-            "configuration": if posture.is_some() { "pose" } else { "reference" },
-            "units": units_json(u),
-            "total_mass": p.mass * u.mass(),
-            "mass_center": v3(&p.mass_center, u.length()),
-            "inertia_about_mass_center": m3(&p.inertia_about_mass_center.matrix, u.inertia()),
-            "principal_moments": whole.principal.moments.iter().map(|x| x * u.inertia()).collect::<Vec<_>>(),
-            "principal_axes": axes_rows(&whole.principal),
-            "segments": segments,
-        });
-        if let Some(p) = posture {
-            v["pose"] = json!(p.file);
-        }
-        if let Some((label, q, i, pr)) = &about {
-            v["about"] = json!({
-                "point": label,
-                "position": v3(q, u.length()),
-                "inertia": m3(&i.matrix, u.inertia()),
-                "principal_moments": pr.moments.iter().map(|x| x * u.inertia()).collect::<Vec<_>>(),
-                "principal_axes": axes_rows(pr),
-            });
-        }
-        return Ok(pretty(&v));
+        return Ok(inertia_json(model, &whole, about.as_ref(), u, posture));
     }
-    let (d, di) = match u {
-        UnitSystem::Si => (4, 4),
-        UnitSystem::Us => (4, 4),
-    };
     let mut s = String::new();
+    inertia_text(&mut s, model, &whole, about.as_ref(), u, posture);
+    Ok(s)
+}
+
+/// The JSON of `soma inertia` (keys in docs/cli-json.md).
+fn inertia_json(
+    model: &Model,
+    whole: &WholeBody,
+    about: Option<&AboutPoint>,
+    u: UnitSystem,
+    posture: Option<&Posture>,
+) -> String {
+    let p = &whole.properties;
+    let segments: Vec<Value> = whole
+        .segments
+        .iter()
+        .zip(model.bodies())
+        .map(|(s, b)| {
+            json!({
+                "number": b.number,
+                "name": b.name,
+                "lower_body": b.lower,
+                "mass": s.mass * u.mass(),
+                "origin": v3(&s.origin, u.length()),
+                "mass_center": v3(&s.mass_center, u.length()),
+            })
+        })
+        .collect();
+    let mut v = json!({
+        "model": model.name(),
+        "configuration": if posture.is_some() { "pose" } else { "reference" },
+        "units": units_json(u),
+        "total_mass": p.mass * u.mass(),
+        "mass_center": v3(&p.mass_center, u.length()),
+        "inertia_about_mass_center": m3(&p.inertia_about_mass_center.matrix, u.inertia()),
+        "principal_moments": whole.principal.moments.iter().map(|x| x * u.inertia()).collect::<Vec<_>>(),
+        "principal_axes": axes_rows(&whole.principal),
+        "segments": segments,
+    });
+    if let Some(p) = posture {
+        v["pose"] = json!(p.file);
+    }
+    if let Some(AboutPoint { label, q, i, pr }) = about {
+        v["about"] = json!({
+            "point": label,
+            "position": v3(q, u.length()),
+            "inertia": m3(&i.matrix, u.inertia()),
+            "principal_moments": pr.moments.iter().map(|x| x * u.inertia()).collect::<Vec<_>>(),
+            "principal_axes": axes_rows(pr),
+        });
+    }
+    pretty(&v)
+}
+
+/// The report's first two lines: the model, the configuration and the frame R (`d` decimals).
+fn inertia_heading(
+    s: &mut String,
+    model: &Model,
+    u: UnitSystem,
+    posture: Option<&Posture>,
+    d: usize,
+) {
+    let lu = u.names().1;
     let body1 = model.body(1).map(|b| b.name.as_str()).unwrap_or("body 1");
     match posture {
         None => {
@@ -382,6 +413,25 @@ pub fn inertia(
             );
         }
     }
+}
+
+/// The text of `soma inertia`: the heading, the whole body's mass, mass centre and inertia (and
+/// about the `--about` point), and the segments' masses and positions.
+fn inertia_text(
+    s: &mut String,
+    model: &Model,
+    whole: &WholeBody,
+    about: Option<&AboutPoint>,
+    u: UnitSystem,
+    posture: Option<&Posture>,
+) {
+    let (d, di) = match u {
+        UnitSystem::Si => (4, 4),
+        UnitSystem::Us => (4, 4),
+    };
+    inertia_heading(s, model, u, posture, d);
+    let (mu, lu, iu) = u.names();
+    let p = &whole.properties;
     let _ = writeln!(s);
     let _ = writeln!(s, "total mass      {} {mu}", num(p.mass * u.mass(), 4));
     let _ = writeln!(
@@ -391,21 +441,21 @@ pub fn inertia(
     );
     let _ = writeln!(s, "inertia about the mass centre, in R ({iu}):");
     matrix_text(
-        &mut s,
+        s,
         &p.inertia_about_mass_center.matrix,
         u.inertia(),
         di,
         "    ",
     );
-    principal_text(&mut s, &whole.principal, u.inertia(), iu);
-    if let Some((label, q, i, pr)) = &about {
+    principal_text(s, &whole.principal, u.inertia(), iu);
+    if let Some(AboutPoint { label, q, i, pr }) = about {
         let _ = writeln!(
             s,
             "\ninertia about the {label} {} {lu}, in R ({iu}):",
             vec_text(q, u.length(), d)
         );
-        matrix_text(&mut s, &i.matrix, u.inertia(), di, "    ");
-        principal_text(&mut s, pr, u.inertia(), iu);
+        matrix_text(s, &i.matrix, u.inertia(), di, "    ");
+        principal_text(s, pr, u.inertia(), iu);
     }
     let _ = writeln!(s, "\nsegments (positions in R, {lu}; mass in {mu}):");
     let _ = writeln!(
@@ -425,7 +475,6 @@ pub fn inertia(
             vec_text(&seg.mass_center, u.length(), d)
         );
     }
-    Ok(s)
 }
 
 fn principal_text(s: &mut String, p: &Principal, f: f64, iu: &str) {
