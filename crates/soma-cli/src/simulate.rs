@@ -49,6 +49,61 @@ pub fn simulate(
     quiet: bool,
     digits: Option<u64>,
 ) -> Result<Report, CliError> {
+    check_flags(digits, &limits)?;
+    let sc = load_with_duration(scenario, duration)?;
+    check_work(scenario, &sc, duration, digits, &limits)?;
+    let info = run_info(&sc);
+    let (stop, holding) = stop_on_signal(out);
+    let mut folder = OutputFolder::create(out, &sc.model, &info)?;
+    holding.store(true, Ordering::SeqCst);
+    if let Some(n) = digits {
+        folder.set_digits(n as usize);
+    }
+    let bar = progress_bar(quiet, &sc.name);
+    let total = sc.settings.duration;
+    let mut progress = |t: f64| {
+        if let Some(b) = &bar {
+            b.set_position((1000.0 * t / total).round() as u64);
+        }
+    };
+    let started = std::time::Instant::now();
+    let outcome = run(
+        &sc.model,
+        &sc.setup,
+        &sc.initial.configuration,
+        sc.initial
+            .speeds
+            .as_deref()
+            .unwrap_or(&vec![0.0; 3 * sc.model.len() + 3]),
+        &sc.settings,
+        &mut folder,
+        &stop,
+        &mut progress,
+    );
+    let wall = started.elapsed().as_secs_f64();
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let (status, code, note) = match outcome {
+        Ok(o) => conclusion(o, wall, total),
+        Err(e) => {
+            // The recorder failed (e.g. a full disk): its rows are incomplete, and the folder
+            // removes its `.partial` files as it is dropped.
+            let at = folder.samples();
+            drop(folder);
+            return Err(CliError(format!(
+                "{e} (after {at} samples; the unfinished .partial files were removed)"
+            )));
+        }
+    };
+    let summary = folder.finish(status, &ResultPlots)?;
+    let mut text = summary_text(&summary);
+    text.push_str(&format!("\n{note}\nresults in {}\n", out.display()));
+    Ok(Report { text, code })
+}
+
+/// `--digits`, `--max-output-gb` and `--max-steps` in their ranges.
+fn check_flags(digits: Option<u64>, limits: &Limits) -> Result<(), CliError> {
     if let Some(n) = digits.filter(|n| !(1..=MAX_DIGITS as u64).contains(n)) {
         return Err(CliError(format!(
             "--digits {n}: must be a whole number of significant digits from 1 to {MAX_DIGITS}"
@@ -64,6 +119,14 @@ pub fn simulate(
             )));
         }
     }
+    Ok(())
+}
+
+/// The scenario, with `--duration` if given.
+fn load_with_duration(
+    scenario: &str,
+    duration: Option<f64>,
+) -> Result<soma::io::scenario::Scenario, CliError> {
     let mut sc = load_scenario(scenario)?;
     if let Some(d) = duration {
         if !(d.is_finite() && d > 0.0) {
@@ -73,6 +136,17 @@ pub fn simulate(
         }
         sc.settings.duration = d;
     }
+    Ok(sc)
+}
+
+/// An error if the run's estimated output or steps exceed the limits, saying which flag allows it.
+fn check_work(
+    scenario: &str,
+    sc: &soma::io::scenario::Scenario,
+    duration: Option<f64>,
+    digits: Option<u64>,
+    limits: &Limits,
+) -> Result<(), CliError> {
     let row = row_size(
         &sc.model,
         sc.setup.contacts.len(),
@@ -99,14 +173,19 @@ pub fn simulate(
         };
         return Err(CliError(format!("scenario {scenario}{given}: {e}{flag}")));
     }
+    Ok(())
+}
+
+/// The integrator as the summary names it: the method, its step or tolerances.
+fn integrator_text(settings: &soma::simulate::RunSettings) -> String {
     // The step taken: the requested one, or less so that each output time ends a step.
-    let fixed = |step: f64| match sc.settings.fixed_step() {
+    let fixed = |step: f64| match settings.fixed_step() {
         Some((h, _)) if h != step => {
             format!("fixed step {h} s ({step} s requested, fitted to the output interval)")
         }
         _ => format!("fixed step {step} s"),
     };
-    let integrator = match sc.settings.method {
+    match settings.method {
         Method::Rk4 { step } => format!("rk4, {}", fixed(step)),
         Method::SemiImplicitEuler { step } => format!(
             "semi-implicit-euler (semi-implicit Euler, implicit damping, stiffness), {}",
@@ -124,18 +203,27 @@ pub fn simulate(
             "dop853 (Dormand-Prince 8(5,3), adaptive), rtol {:e}, atol {:e}, max step {} s",
             t.rtol, t.atol, t.max_step
         ),
-    };
-    let info = RunInfo {
+    }
+}
+
+/// What the results folder records of the run.
+fn run_info(sc: &soma::io::scenario::Scenario) -> RunInfo {
+    RunInfo {
         scenario: sc.name.clone(),
         model: sc.model.name().to_string(),
         model_source: sc.model_source.source.clone(),
         model_hash: sc.model_source.hash.clone(),
         description: sc.description.clone(),
         gravity: sc.setup.gravity,
-        integrator,
+        integrator: integrator_text(&sc.settings),
         output_rate: sc.settings.output_rate,
         duration: sc.settings.duration,
-    };
+    }
+}
+
+/// Stop the run at the next step on a signal; a second signal ends the process at once. The
+/// flags (stop, holding): `holding` is to be set once this process holds the folder `out`.
+fn stop_on_signal(out: &Path) -> (Arc<AtomicBool>, Arc<AtomicBool>) {
     // Ctrl-C, SIGTERM and SIGHUP (the `termination` feature of ctrlc) stop the run at the next
     // step, which then finishes its files. Set before the folder is created, so that no signal
     // finds the default action (an exit that leaves `.partial` files).
@@ -156,12 +244,12 @@ pub fn simulate(
             }
         });
     }
-    let mut folder = OutputFolder::create(out, &sc.model, &info)?;
-    holding.store(true, Ordering::SeqCst);
-    if let Some(n) = digits {
-        folder.set_digits(n as usize);
-    }
-    let bar = if !quiet && std::io::stderr().is_terminal() {
+    (stop, holding)
+}
+
+/// The progress bar on a terminal, unless `--quiet`.
+fn progress_bar(quiet: bool, name: &str) -> Option<indicatif::ProgressBar> {
+    if !quiet && std::io::stderr().is_terminal() {
         let b = indicatif::ProgressBar::new(1000);
         b.set_style(
             indicatif::ProgressStyle::with_template(
@@ -169,59 +257,27 @@ pub fn simulate(
             )
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
-        b.set_message(format!("simulating {}", sc.name));
+        b.set_message(format!("simulating {name}"));
         Some(b)
     } else {
         None
-    };
-    let total = sc.settings.duration;
-    let mut progress = |t: f64| {
-        if let Some(b) = &bar {
-            b.set_position((1000.0 * t / total).round() as u64);
-        }
-    };
-    let started = std::time::Instant::now();
-    let outcome = run(
-        &sc.model,
-        &sc.setup,
-        &sc.initial.configuration,
-        sc.initial
-            .speeds
-            .as_deref()
-            .unwrap_or(&vec![0.0; 3 * sc.model.len() + 3]),
-        &sc.settings,
-        &mut folder,
-        &stop,
-        &mut progress,
-    );
-    let wall = started.elapsed().as_secs_f64();
-    if let Some(b) = &bar {
-        b.finish_and_clear();
     }
-    let (status, code, note) = match outcome {
-        Ok(Outcome::Completed { evaluations, steps }) => (
+}
+
+/// The run's status, exit code and closing line, from its outcome, `wall` seconds of computing
+/// and `total` seconds simulated.
+fn conclusion(outcome: Outcome, wall: f64, total: f64) -> (RunStatus, u8, String) {
+    match outcome {
+        Outcome::Completed { evaluations, steps } => (
             RunStatus::Completed,
             0,
             format!("completed: {steps} steps, {evaluations} evaluations, {wall:.2} s of computing for {total} s simulated ({:.1}x real time)", total / wall.max(1e-9)),
         ),
-        Ok(Outcome::Interrupted { at }) => (RunStatus::Interrupted { at }, 130, format!("interrupted at t = {at} s: the results up to then are kept")),
-        Ok(Outcome::Failed { at, error }) => (
+        Outcome::Interrupted { at } => (RunStatus::Interrupted { at }, 130, format!("interrupted at t = {at} s: the results up to then are kept")),
+        Outcome::Failed { at, error } => (
             RunStatus::Failed { at, message: error.to_string() },
             1,
             format!("failed: {error}"),
         ),
-        Err(e) => {
-            // The recorder failed (e.g. a full disk): its rows are incomplete, and the folder
-            // removes its `.partial` files as it is dropped.
-            let at = folder.samples();
-            drop(folder);
-            return Err(CliError(format!(
-                "{e} (after {at} samples; the unfinished .partial files were removed)"
-            )));
-        }
-    };
-    let summary = folder.finish(status, &ResultPlots)?;
-    let mut text = summary_text(&summary);
-    text.push_str(&format!("\n{note}\nresults in {}\n", out.display()));
-    Ok(Report { text, code })
+    }
 }
