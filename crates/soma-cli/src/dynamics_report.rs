@@ -9,7 +9,8 @@ use soma::dynamics::{
     energy, forward_dynamics_aba, forward_dynamics_crba, inverse_dynamics, mass_matrix_crba,
     nonlinear_effects, power, Energy, Forces, Power, Workspace,
 };
-use soma::kinematics::{coordinate_names, momenta, Momenta};
+use soma::kinematics::{momenta, Momenta};
+use soma::model::coordinate_names;
 use soma::model::Model;
 use soma::pose::Pose;
 use std::fmt::Write;

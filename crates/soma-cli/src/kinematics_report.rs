@@ -9,9 +9,10 @@ use crate::Format;
 use nalgebra::{DMatrix, Matrix3, Vector3};
 use serde_json::{json, Value};
 use soma::kinematics::{
-    coordinate_names, momenta, partial_angular_velocities, update_positions, update_velocities,
-    Data, KinematicsError, Momenta,
+    momenta, partial_angular_velocities, update_positions, update_velocities, Data,
+    KinematicsError, Momenta,
 };
+use soma::model::coordinate_names;
 use soma::model::{Body, Model};
 use soma::pose::Pose;
 use soma::units::UnitSystem;

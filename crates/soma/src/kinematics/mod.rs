@@ -21,7 +21,6 @@ mod partial;
 mod position;
 mod velocity;
 
-pub use crate::model::coordinate_names;
 pub use acceleration::update_accelerations;
 pub(crate) use acceleration::update_accelerations_unchecked;
 pub use configuration::Configuration;

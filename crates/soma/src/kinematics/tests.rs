@@ -170,7 +170,7 @@ fn left_arm_raised_sideways() {
             < 1e-12
     );
     // Named coordinates.
-    let names = coordinate_names(&m);
+    let names = crate::model::coordinate_names(&m);
     assert_eq!(names[3 * 4], "left_shoulder.alpha");
     assert_eq!(names[3 * 5 + 1], "left_elbow.beta");
     assert_eq!(names.len(), 54);

@@ -1,5 +1,6 @@
 //! The error of a scenario that cannot be loaded.
 
+use crate::io::located::Located;
 use crate::io::model_file::ModelFileError;
 use crate::io::pose_file::PoseErrorKind;
 use crate::io::read::ReadError;
@@ -8,19 +9,10 @@ use crate::simulate::FunctionError;
 use crate::units::UnitError;
 use thiserror::Error;
 
-/// A scenario that cannot be loaded: the file, the line where known, the key and the rule.
-#[derive(Debug, Clone, PartialEq, Error)]
-#[error("{}{}{kind}", file.as_ref().map(|f| match line { Some(l) => format!("{f}:{l}: "), None => format!("{f}: ") }).unwrap_or_default(), key.as_ref().map(|k| format!("{k}: ")).unwrap_or_default())]
-pub struct ScenarioError {
-    /// The scenario file (or `builtin:NAME`).
-    pub file: Option<String>,
-    /// 1-based line, where known.
-    pub line: Option<usize>,
-    /// The key path, e.g. `driver[0].alpha`.
-    pub key: Option<String>,
-    /// What is wrong.
-    pub kind: ScenarioErrorKind,
-}
+/// A scenario that cannot be loaded: the file (or `builtin:NAME`), the line where known, the
+/// key path (e.g. `driver[0].alpha`) and the rule ([`ScenarioErrorKind`]), read through
+/// `Deref` (`e.file`, `e.line`, `e.key`, `e.kind`).
+pub type ScenarioError = Located<ScenarioErrorKind>;
 
 /// What is wrong in a scenario; the errors of the readers it calls are kept as they are.
 #[derive(Debug, Clone, PartialEq, Error)]

@@ -84,12 +84,7 @@ pub fn load_scenario(arg: &str) -> Result<Scenario, ScenarioError> {
             .iter()
             .find(|b| b.name.eq_ignore_ascii_case(name.trim()))
     };
-    let error = |kind: ScenarioErrorKind| ScenarioError {
-        file: Some(arg.to_string()),
-        line: None,
-        key: None,
-        kind,
-    };
+    let error = |kind: ScenarioErrorKind| ScenarioError::new(kind).in_file(Some(arg));
     let unknown = |file_checked: bool| {
         error(ScenarioErrorKind::Rule(format!(
             "{}not a built-in scenario (built-ins: {})",

@@ -31,12 +31,10 @@ struct Ctx<'a> {
 impl Ctx<'_> {
     /// An error at `key` (its line found in the text).
     fn fail(&self, key: &str, kind: impl Into<ScenarioErrorKind>) -> ScenarioError {
-        ScenarioError {
-            file: self.file.map(str::to_string),
-            line: key_line(self.text, key),
-            key: Some(key.to_string()),
-            kind: kind.into(),
-        }
+        ScenarioError::new(kind.into())
+            .in_file(self.file)
+            .at_line(key_line(self.text, key))
+            .at_key(Some(key))
     }
 }
 
@@ -63,11 +61,10 @@ pub(super) fn scenario(
     dir: Option<&Path>,
 ) -> Result<Scenario, ScenarioError> {
     let cx = Ctx { text, file };
-    let raw: Raw = toml::from_str(text).map_err(|e| ScenarioError {
-        file: file.map(str::to_string),
-        line: e.span().map(|s| line_of(text, s.start)),
-        key: None,
-        kind: ScenarioErrorKind::Syntax(e.message().to_string()),
+    let raw: Raw = toml::from_str(text).map_err(|e| {
+        ScenarioError::new(ScenarioErrorKind::Syntax(e.message().to_string()))
+            .in_file(file)
+            .at_line(e.span().map(|s| line_of(text, s.start)))
     })?;
     let (model, model_source) = model(&cx, &raw, dir)?;
     let af = units::angle_factor(raw.units.as_deref().unwrap_or("deg"))
