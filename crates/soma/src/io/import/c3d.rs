@@ -212,32 +212,38 @@ const C3DIO_REQUIRED_GROUPS: [&str; 8] = [
     "SEG",
 ];
 
-/// The facts of a C3D file that the `c3dio` crate trusts for its allocations, read and
-/// checked before it sees the file (a header count is never trusted: every frame it
-/// announces must be in the file).
-fn check_layout(bytes: &[u8], file: &str) -> Result<(), ImportError> {
-    let bad = |m: String| Err(ImportError::file(file, m));
+/// Where a C3D file's sections are, as its header and parameter block say.
+struct Sections {
+    /// The byte order.
+    proc: Processor,
+    /// The data section's first block (1-based, 512-byte blocks).
+    data_block: usize,
+}
+
+/// The 512-byte header, the parameter section's start and processor type, and the data
+/// section's start: present, in order, and inside the file.
+fn check_sections(bytes: &[u8]) -> Result<Sections, String> {
     let len = bytes.len();
     if len < 512 {
-        return bad(format!(
+        return Err(format!(
             "{len} bytes: shorter than the 512-byte C3D header (truncated, or not a C3D file)"
         ));
     }
     let h = &bytes[..512];
     if h[1] != 0x50 {
-        return bad(format!(
+        return Err(format!(
             "not a C3D file: header byte 2 is 0x{:02x}, not the C3D key 0x50",
             h[1]
         ));
     }
     let p = usize::from(h[0]);
     if p < 2 {
-        return bad(format!(
+        return Err(format!(
             "header byte 1: the parameter section starts at block {p}; it must be block 2 or later (block 1 is the header)"
         ));
     }
     if len < 512 * p {
-        return bad(format!(
+        return Err(format!(
             "the parameter section (block {p}) starts past the end of the file ({len} bytes; truncated?)"
         ));
     }
@@ -247,7 +253,7 @@ fn check_layout(bytes: &[u8], file: &str) -> Result<(), ImportError> {
         0x55 => Processor::Dec,
         0x56 => Processor::Mips,
         other => {
-            return bad(format!(
+            return Err(format!(
                 "the parameter section's processor type is {other}; C3D knows 84 (Intel), 85 (DEC) and 86 (MIPS)"
             ))
         }
@@ -255,30 +261,48 @@ fn check_layout(bytes: &[u8], file: &str) -> Result<(), ImportError> {
     let n_blocks = usize::from(pb[2]).max(1);
     let d = usize::from(proc.u16(&h[16..18]));
     if d < p + n_blocks {
-        return bad(format!(
+        return Err(format!(
             "header word 9: the data section starts at block {d}, before the end of the parameter section (blocks {p} to {})",
             p + n_blocks - 1
         ));
     }
     if len < 512 * d {
-        return bad(format!(
+        return Err(format!(
             "the data section (block {d}) starts past the end of the file ({len} bytes; truncated?)"
         ));
     }
+    Ok(Sections {
+        proc,
+        data_block: d,
+    })
+}
+
+/// The header's analog layout: (samples per frame, samples per channel per frame).
+struct AnalogLayout {
+    /// Header word 3: analog samples per frame.
+    per_frame: u64,
+    /// Header word 10: samples per channel per frame.
+    per_channel: u64,
+}
+
+/// The header's frames: the first before the last, some data per frame, and every frame the
+/// header announces inside the data section.
+fn check_frames(bytes: &[u8], s: &Sections) -> Result<AnalogLayout, String> {
+    let (h, proc, d, len) = (&bytes[..512], s.proc, s.data_block, bytes.len());
     let markers = u64::from(proc.u16(&h[2..4]));
     let analog_per_frame = u64::from(proc.u16(&h[4..6]));
     let (first, last) = (proc.u16(&h[6..8]), proc.u16(&h[8..10]));
     let float = proc.f32(&h[12..16]) <= 0.0;
     let per_channel = u64::from(proc.u16(&h[18..20]));
     if last < first {
-        return bad(format!(
+        return Err(format!(
             "header words 4 and 5: the last frame {last} is before the first {first}"
         ));
     }
     let (point_bytes, analog_bytes) = if float { (16, 4) } else { (8, 2) };
     let frame_bytes = markers * point_bytes + analog_per_frame * analog_bytes;
     if frame_bytes == 0 {
-        return bad(
+        return Err(
             "the header gives 0 markers and 0 analog samples per frame: there is no data"
                 .to_string(),
         );
@@ -286,104 +310,168 @@ fn check_layout(bytes: &[u8], file: &str) -> Result<(), ImportError> {
     let frames = u64::from(last - first) + 1;
     let data_len = (len - 512 * (d - 1)) as u64;
     if frames * frame_bytes > data_len {
-        return bad(format!(
+        return Err(format!(
             "the header says frames {first} to {last} ({frames} frames of {frame_bytes} bytes), but the data section holds {data_len} bytes (truncated file?)"
         ));
     }
-    // The parameters the parser sizes its tables from (it reads the section from block 2).
-    let (groups, params) =
-        walk_parameters(&bytes[512..512 * (d - 1)], proc).map_err(|(at, what)| {
-            ImportError::file(
-                file,
-                format!("the parameter record at byte {}: {what}", 512 + at + 1),
-            )
-        })?;
-    // The parser numbers the required groups a file lacks from its largest group id up, in
-    // an i8 (found by fuzzing: an overflow).
-    let missing = C3DIO_REQUIRED_GROUPS
-        .iter()
-        .filter(|r| !groups.iter().any(|g| g.1 == **r))
-        .count();
-    let largest = groups.iter().map(|g| i32::from(g.0)).max().unwrap_or(0);
-    if largest + missing as i32 > i32::from(i8::MAX) {
-        return bad(format!(
-            "group id {largest} leaves no room for the {missing} standard groups the file lacks (group ids are at most 127)"
-        ));
+    Ok(AnalogLayout {
+        per_frame: analog_per_frame,
+        per_channel,
+    })
+}
+
+/// The groups (id, name) and parameters of the parameter section, as [`walk_parameters`]
+/// finds them.
+struct Parameters<'a> {
+    /// (id, name) of each group.
+    groups: Vec<(i8, String)>,
+    /// The parameters, in file order.
+    params: Vec<RawParameter<'a>>,
+    /// The byte order.
+    proc: Processor,
+}
+
+impl<'a> Parameters<'a> {
+    /// The parameter section (from block 2 to the data section), walked.
+    fn read(bytes: &'a [u8], s: &Sections) -> Result<Parameters<'a>, String> {
+        let (groups, params) = walk_parameters(&bytes[512..512 * (s.data_block - 1)], s.proc)
+            .map_err(|(at, what)| {
+                format!("the parameter record at byte {}: {what}", 512 + at + 1)
+            })?;
+        Ok(Parameters {
+            groups,
+            params,
+            proc: s.proc,
+        })
     }
-    // A parameter's data size is the product of its dimensions times its type's size, which
-    // the parser multiplies unchecked (found by fuzzing: 1 byte dimensions multiplying past
-    // 2^64 panicked with overflow checks on and wrapped without them): a size larger than the
-    // whole file cannot be a parameter's.
-    if let Some(q) = params.iter().find(|q| {
-        q.count
-            .checked_mul(usize::from(q.kind.unsigned_abs()))
-            .is_none_or(|size| size > len)
-    }) {
-        let g = groups.iter().rev().find(|g| g.0 == q.group_id.abs());
-        return bad(format!(
-            "parameter {}:{}: its dimensions give more data than the file holds (a corrupt parameter record)",
-            g.map_or("?", |g| g.1.as_str()),
-            q.name
-        ));
+
+    /// The id of the last group named `name`.
+    fn group(&self, name: &str) -> Option<i8> {
+        self.groups.iter().rev().find(|g| g.1 == name).map(|g| g.0)
     }
-    let group = |name: &str| groups.iter().rev().find(|g| g.1 == name).map(|g| g.0);
-    let find = |g: &str, n: &str| {
-        let id = group(g)?;
-        params
+
+    /// The last parameter `g:n`.
+    fn find(&self, g: &str, n: &str) -> Option<&RawParameter<'a>> {
+        let id = self.group(g)?;
+        self.params
             .iter()
             .rev()
             .find(|q| q.group_id == id && q.name == n)
-    };
-    let used = match find("ANALOG", "USED") {
-        Some(q) if q.kind == 2 && q.count == 1 && q.data.len() >= 2 => {
-            u64::from(proc.i16(q.data) as u16)
-        }
-        _ => 0,
-    };
-    if analog_per_frame != used * per_channel {
-        return bad(format!(
-            "the header's {analog_per_frame} analog samples per frame are not ANALOG:USED {used} times the {per_channel} samples per channel (header word 10)"
-        ));
     }
-    // c3dio unwraps FORCE_PLATFORM:CHANNEL whenever FORCE_PLATFORM:USED is not zero (found by
-    // fuzzing: a panic).
-    if let Some(q) = find("FORCE_PLATFORM", "USED") {
-        if q.data.iter().any(|&b| b != 0) && find("FORCE_PLATFORM", "CHANNEL").is_none() {
-            return bad(
-                "FORCE_PLATFORM:USED is not zero, but there is no FORCE_PLATFORM:CHANNEL parameter (which analog channels the plates use)".to_string(),
-            );
+
+    /// Room for the required groups the parser adds, and no parameter's data larger than the
+    /// file (`len` bytes).
+    fn check_sizes(&self, len: usize) -> Result<(), String> {
+        let groups = &self.groups;
+        // The parser numbers the required groups a file lacks from its largest group id up,
+        // in an i8 (found by fuzzing: an overflow).
+        let missing = C3DIO_REQUIRED_GROUPS
+            .iter()
+            .filter(|r| !groups.iter().any(|g| g.1 == **r))
+            .count();
+        let largest = groups.iter().map(|g| i32::from(g.0)).max().unwrap_or(0);
+        if largest + missing as i32 > i32::from(i8::MAX) {
+            return Err(format!(
+                "group id {largest} leaves no room for the {missing} standard groups the file lacks (group ids are at most 127)"
+            ));
         }
+        // A parameter's data size is the product of its dimensions times its type's size,
+        // which the parser multiplies unchecked (found by fuzzing: 1 byte dimensions
+        // multiplying past 2^64 panicked with overflow checks on and wrapped without them): a
+        // size larger than the whole file cannot be a parameter's.
+        if let Some(q) = self.params.iter().find(|q| {
+            q.count
+                .checked_mul(usize::from(q.kind.unsigned_abs()))
+                .is_none_or(|size| size > len)
+        }) {
+            let g = groups.iter().rev().find(|g| g.0 == q.group_id.abs());
+            return Err(format!(
+                "parameter {}:{}: its dimensions give more data than the file holds (a corrupt parameter record)",
+                g.map_or("?", |g| g.1.as_str()),
+                q.name
+            ));
+        }
+        Ok(())
     }
-    for name in ["FRAMES", "LONG_FRAMES"] {
-        if let Some(q) = find("POINT", name) {
-            if q.kind == 4 && q.data.len() >= 4 {
-                let v = proc.f32(q.data);
-                if !(v.is_finite() && (0.0..=u32::MAX as f32).contains(&v)) {
-                    return bad(format!("POINT:{name} {v:e} is not a frame count"));
+
+    /// ANALOG:USED agrees with the header's analog layout, and FORCE_PLATFORM:USED has its
+    /// CHANNEL.
+    fn check_analog(&self, analog: &AnalogLayout) -> Result<(), String> {
+        let used = match self.find("ANALOG", "USED") {
+            Some(q) if q.kind == 2 && q.count == 1 && q.data.len() >= 2 => {
+                u64::from(self.proc.i16(q.data) as u16)
+            }
+            _ => 0,
+        };
+        let (analog_per_frame, per_channel) = (analog.per_frame, analog.per_channel);
+        if analog_per_frame != used * per_channel {
+            return Err(format!(
+                "the header's {analog_per_frame} analog samples per frame are not ANALOG:USED {used} times the {per_channel} samples per channel (header word 10)"
+            ));
+        }
+        // c3dio unwraps FORCE_PLATFORM:CHANNEL whenever FORCE_PLATFORM:USED is not zero
+        // (found by fuzzing: a panic).
+        if let Some(q) = self.find("FORCE_PLATFORM", "USED") {
+            if q.data.iter().any(|&b| b != 0) && self.find("FORCE_PLATFORM", "CHANNEL").is_none() {
+                return Err(
+                    "FORCE_PLATFORM:USED is not zero, but there is no FORCE_PLATFORM:CHANNEL parameter (which analog channels the plates use)".to_string(),
+                );
+            }
+        }
+        Ok(())
+    }
+
+    /// POINT:FRAMES / LONG_FRAMES are frame counts, and TRIAL's end field is not before its
+    /// start.
+    fn check_counts(&self) -> Result<(), String> {
+        let proc = self.proc;
+        for name in ["FRAMES", "LONG_FRAMES"] {
+            if let Some(q) = self.find("POINT", name) {
+                if q.kind == 4 && q.data.len() >= 4 {
+                    let v = proc.f32(q.data);
+                    if !(v.is_finite() && (0.0..=u32::MAX as f32).contains(&v)) {
+                        return Err(format!("POINT:{name} {v:e} is not a frame count"));
+                    }
                 }
             }
         }
-    }
-    let field = |n: &str| {
-        find("TRIAL", n)
-            .filter(|q| q.kind == 2 && q.count == 2 && q.data.len() >= 4)
-            .map(|q| {
-                // As the parser computes it: the high word times 65535 in 16 bits.
-                let (lo, hi) = (
-                    proc.i16(&q.data[..2]) as u16,
-                    proc.i16(&q.data[2..4]) as u16,
-                );
-                u64::from(lo) + u64::from(hi.wrapping_mul(65535))
-            })
-    };
-    if let (Some(s), Some(e)) = (field("ACTUAL_START_FIELD"), field("ACTUAL_END_FIELD")) {
-        if e < s {
-            return bad(format!(
-                "TRIAL:ACTUAL_END_FIELD {e} is before TRIAL:ACTUAL_START_FIELD {s}"
-            ));
+        let field = |n: &str| {
+            self.find("TRIAL", n)
+                .filter(|q| q.kind == 2 && q.count == 2 && q.data.len() >= 4)
+                .map(|q| {
+                    // As the parser computes it: the high word times 65535 in 16 bits.
+                    let (lo, hi) = (
+                        proc.i16(&q.data[..2]) as u16,
+                        proc.i16(&q.data[2..4]) as u16,
+                    );
+                    u64::from(lo) + u64::from(hi.wrapping_mul(65535))
+                })
+        };
+        if let (Some(s), Some(e)) = (field("ACTUAL_START_FIELD"), field("ACTUAL_END_FIELD")) {
+            if e < s {
+                return Err(format!(
+                    "TRIAL:ACTUAL_END_FIELD {e} is before TRIAL:ACTUAL_START_FIELD {s}"
+                ));
+            }
         }
+        Ok(())
     }
-    Ok(())
+}
+
+/// The facts of a C3D file that the `c3dio` crate trusts for its allocations, read and
+/// checked before it sees the file (a header count is never trusted: every frame it
+/// announces must be in the file).
+fn check_layout(bytes: &[u8], file: &str) -> Result<(), ImportError> {
+    let check = || -> Result<(), String> {
+        let sections = check_sections(bytes)?;
+        let analog = check_frames(bytes, &sections)?;
+        // The parameters the parser sizes its tables from (it reads the section from block 2).
+        let params = Parameters::read(bytes, &sections)?;
+        params.check_sizes(bytes.len())?;
+        params.check_analog(&analog)?;
+        params.check_counts()
+    };
+    check().map_err(|m| ImportError::file(file, m))
 }
 
 /// Read the markers of a C3D file from its bytes (`file` names it in messages).
