@@ -189,116 +189,201 @@ impl SkeletonMapping {
         scale: f64,
         axes: BvhAxes,
     ) -> Result<Motion, ImportError> {
-        let here = |line: Option<usize>, msg: String| match line {
-            Some(l) => ImportError::at(&self.source, l, msg),
-            None => ImportError::file(&bvh.file, format!("{msg} ({})", self.source)),
-        };
         if !(scale.is_finite() && scale > 0.0) {
             return Err(ImportError::file(
                 &bvh.file,
                 format!("the length scale {scale} is not a positive number (metres per file unit)"),
             ));
         }
-        let a = axes.to_soma();
-        let names = || {
-            let v: Vec<&str> = bvh.joints.iter().map(|j| j.name.as_str()).collect();
-            v.join(", ")
+        let run = Applying {
+            mapping: self,
+            model,
+            bvh,
+            a: axes.to_soma(),
         };
-        // Rest pose positions (file axes, file units).
-        let rest: Vec<Vector3<f64>> = {
-            let mut p: Vec<Vector3<f64>> = Vec::with_capacity(bvh.joints.len());
-            for j in &bvh.joints {
-                let v = match j.parent {
-                    Some(pi) => p[pi] + j.offset,
-                    None => j.offset,
-                };
-                p.push(v);
-            }
-            p
-        };
-        // body index (0-based) -> (bvh joint, C_k)
-        let mut map: Vec<Option<(usize, Matrix3<f64>)>> = vec![None; model.len()];
-        let mut order: Vec<(usize, &SegmentMap)> = Vec::new();
-        for s in &self.segments {
+        let (mut map, order) = run.map_segments()?;
+        run.align_segments(&mut map, &order)?;
+        let root = map[0].ok_or_else(|| {
+            run.here(
+                None,
+                "no BVH joint is mapped to soma's body 1 (the pelvis joint): the root".to_string(),
+            )
+        })?;
+        Ok(Motion {
+            source: format!("{} (BVH; {})", bvh.file, self.source),
+            time_s: (0..bvh.frames.len())
+                .map(|i| i as f64 * bvh.frame_time)
+                .collect(),
+            frames: run.configurations(&map, root, scale),
+        })
+    }
+}
+
+/// Body index (0-based) -> (the BVH joint mapped to it, its rest-pose correction C_k).
+type BodyMap = Vec<Option<(usize, Matrix3<f64>)>>;
+
+/// The mapped segments with their bodies' indices (0-based), lower bodies first.
+type SegmentOrder<'a> = Vec<(usize, &'a SegmentMap)>;
+
+/// One [`SkeletonMapping::apply`]: the mapping, the model, the BVH file and the matrix from
+/// the file's axes to soma's.
+struct Applying<'a> {
+    mapping: &'a SkeletonMapping,
+    model: &'a Model,
+    bvh: &'a Bvh,
+    /// File components -> soma components ([`BvhAxes::to_soma`]).
+    a: Matrix3<f64>,
+}
+
+impl Applying<'_> {
+    /// An error at the mapping file's `line`, or (a built-in mapping) in the BVH file.
+    fn here(&self, line: Option<usize>, msg: String) -> ImportError {
+        match line {
+            Some(l) => ImportError::at(&self.mapping.source, l, msg),
+            None => ImportError::file(&self.bvh.file, format!("{msg} ({})", self.mapping.source)),
+        }
+    }
+
+    /// The BVH joints' names, comma-separated, for messages.
+    fn joint_names(&self) -> String {
+        let v: Vec<&str> = self.bvh.joints.iter().map(|j| j.name.as_str()).collect();
+        v.join(", ")
+    }
+
+    /// The rest pose positions of the BVH joints (file axes, file units).
+    fn rest_positions(&self) -> Vec<Vector3<f64>> {
+        let mut p: Vec<Vector3<f64>> = Vec::with_capacity(self.bvh.joints.len());
+        for j in &self.bvh.joints {
+            let v = match j.parent {
+                Some(pi) => p[pi] + j.offset,
+                None => j.offset,
+            };
+            p.push(v);
+        }
+        p
+    }
+
+    /// Each segment's body and BVH joint (C_k = I for now), a body mapped once at most; and
+    /// the segments with their body indices, lower bodies first.
+    fn map_segments(&self) -> Result<(BodyMap, SegmentOrder<'_>), ImportError> {
+        let (model, bvh) = (self.model, self.bvh);
+        let mut map: BodyMap = vec![None; model.len()];
+        let mut order: SegmentOrder = Vec::new();
+        for s in &self.mapping.segments {
             let body = model.find_joint(&s.joint).ok_or_else(|| {
-                here(
+                self.here(
                     s.line,
                     format!("`{}` is not a joint of model {}", s.joint, model.name()),
                 )
             })?;
             let j = bvh.joint(&s.bvh).ok_or_else(|| {
-                here(
+                self.here(
                     s.line,
                     format!(
                         "segment {}: the BVH skeleton has no joint `{}` (its joints: {}); give a mapping file (--mapping)",
                         s.joint,
                         s.bvh,
-                        names()
+                        self.joint_names()
                     ),
                 )
             })?;
             if map[body.number - 1].is_some() {
-                return Err(here(s.line, format!("joint `{}` is mapped twice", s.joint)));
+                return Err(self.here(s.line, format!("joint `{}` is mapped twice", s.joint)));
             }
             map[body.number - 1] = Some((j, Matrix3::identity()));
             order.push((body.number - 1, s));
         }
         order.sort_by_key(|(b, _)| *b);
-        for (b, s) in &order {
+        Ok((map, order))
+    }
+
+    /// Each mapped body's C_k, in `order` (lower bodies first, so that [`Align::Lower`] finds
+    /// its lower body's).
+    fn align_segments(
+        &self,
+        map: &mut BodyMap,
+        order: &[(usize, &SegmentMap)],
+    ) -> Result<(), ImportError> {
+        let rest = self.rest_positions();
+        for (b, s) in order {
             let (j, _) = map[*b].unwrap_or((0, Matrix3::identity()));
             let c = match &s.align {
                 Align::None => Matrix3::identity(),
                 Align::Lower => {
-                    let lower = model.bodies()[*b].lower;
+                    let lower = self.model.bodies()[*b].lower;
                     match lower.checked_sub(1).and_then(|l| map[l]) {
                         Some((_, c)) => c,
                         None => Matrix3::identity(),
                     }
                 }
-                Align::Toward(t) => {
-                    let bone = match t {
-                        None => bvh.joints[j].end_site.ok_or_else(|| {
-                            here(
-                                s.line,
-                                format!("segment {}: BVH joint {} has no End Site", s.joint, s.bvh),
-                            )
-                        })?,
-                        Some(t) => {
-                            let c = bvh.joint(t).filter(|&c| is_below(bvh, c, j)).ok_or_else(|| {
-                                here(
-                                    s.line,
-                                    format!(
-                                        "segment {}: `{t}` is not a BVH joint below {} (its joints: {})",
-                                        s.joint,
-                                        s.bvh,
-                                        names()
-                                    ),
-                                )
-                            })?;
-                            rest[c] - rest[j]
-                        }
-                    };
-                    let b_soma = a * bone;
-                    if b_soma.norm() == 0.0 {
-                        return Err(here(
-                            s.line,
-                            format!(
-                                "segment {}: the bone from {} has zero length",
-                                s.joint, s.bvh
-                            ),
-                        ));
-                    }
-                    smallest_rotation(&reference_axis(model, b + 1), &b_soma.normalize())
-                }
+                Align::Toward(t) => self.toward(*b, s, j, t.as_deref(), &rest)?,
             };
             map[*b] = Some((j, c));
         }
-        let root = map[0].ok_or_else(|| {
-            here(
-                None,
-                "no BVH joint is mapped to soma's body 1 (the pelvis joint): the root".to_string(),
-            )
-        })?;
+        Ok(())
+    }
+
+    /// C_k of body `b` (0-based) for [`Align::Toward`]: the smallest rotation from its
+    /// reference axis onto the bone from BVH joint `j` to joint `t` (`None`: its End Site).
+    fn toward(
+        &self,
+        b: usize,
+        s: &SegmentMap,
+        j: usize,
+        t: Option<&str>,
+        rest: &[Vector3<f64>],
+    ) -> Result<Matrix3<f64>, ImportError> {
+        let bvh = self.bvh;
+        let bone = match t {
+            None => bvh.joints[j].end_site.ok_or_else(|| {
+                self.here(
+                    s.line,
+                    format!("segment {}: BVH joint {} has no End Site", s.joint, s.bvh),
+                )
+            })?,
+            Some(t) => {
+                let c = bvh
+                    .joint(t)
+                    .filter(|&c| is_below(bvh, c, j))
+                    .ok_or_else(|| {
+                        self.here(
+                            s.line,
+                            format!(
+                                "segment {}: `{t}` is not a BVH joint below {} (its joints: {})",
+                                s.joint,
+                                s.bvh,
+                                self.joint_names()
+                            ),
+                        )
+                    })?;
+                rest[c] - rest[j]
+            }
+        };
+        let b_soma = self.a * bone;
+        if b_soma.norm() == 0.0 {
+            return Err(self.here(
+                s.line,
+                format!(
+                    "segment {}: the bone from {} has zero length",
+                    s.joint, s.bvh
+                ),
+            ));
+        }
+        Ok(smallest_rotation(
+            &reference_axis(self.model, b + 1),
+            &b_soma.normalize(),
+        ))
+    }
+
+    /// One configuration per BVH frame: the root's position (m) from the BVH joint `root`
+    /// maps to, each body's orientation from its BVH joint's (or its lower body's if unmapped).
+    fn configurations(
+        &self,
+        map: &BodyMap,
+        root: (usize, Matrix3<f64>),
+        scale: f64,
+    ) -> Vec<Configuration> {
+        let (model, bvh, a) = (self.model, self.bvh, self.a);
         let mut frames = Vec::with_capacity(bvh.frames.len());
         for f in 0..bvh.frames.len() {
             let g = bvh.globals(f);
@@ -321,13 +406,7 @@ impl SkeletonMapping {
             }
             frames.push(c);
         }
-        Ok(Motion {
-            source: format!("{} (BVH; {})", bvh.file, self.source),
-            time_s: (0..bvh.frames.len())
-                .map(|i| i as f64 * bvh.frame_time)
-                .collect(),
-            frames,
-        })
+        frames
     }
 }
 
