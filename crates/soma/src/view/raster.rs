@@ -8,7 +8,7 @@
 
 use super::scene::check_time;
 use super::style::{body_rgb, ViewDirection};
-use super::{view_scene, Scene, Style, ViewError};
+use super::{view_scene, Frame, Scene, Style, ViewError};
 use crate::model::Model;
 use crate::motion::Motion;
 use nalgebra::{Matrix3, Vector3};
@@ -94,22 +94,12 @@ impl Camera {
     }
 }
 
-/// The RGB pixels (row-major, 3 bytes a pixel, top row first) of one frame.
-pub fn render_rgb(scene: &Scene, options: &PngOptions) -> Result<Vec<u8>, ViewError> {
-    let (w, h) = (options.width, options.height);
-    if w == 0 || h == 0 || w > MAX_SIDE || h > MAX_SIDE {
-        return Err(ViewError::Option(format!(
-            "image size {w} x {h}: each side must be 1 to {MAX_SIDE} pixels"
-        )));
-    }
-    let fi = match options.time_s {
-        None => 0,
-        Some(t) => check_time(scene, t)?,
-    };
-    let frame = &scene.frames[fi];
-    let cam = Camera::new(options.view);
+/// The solids of frame `frame` of `scene` as `style` draws them: the bodies' ellipsoids
+/// (with [`Style::Ellipsoids`]), the sticks as chains of small spheres and the joints as
+/// bigger ones.
+fn frame_solids(scene: &Scene, frame: &Frame, style: &Style, cam: &Camera) -> Vec<Solid> {
     let mut solids = Vec::new();
-    let ellipsoids = options.style == Style::Ellipsoids;
+    let ellipsoids = *style == Style::Ellipsoids;
     if ellipsoids {
         for (i, b) in scene.bodies.iter().enumerate() {
             solids.push(solid(
@@ -117,7 +107,7 @@ pub fn render_rgb(scene: &Scene, options: &PngOptions) -> Result<Vec<u8>, ViewEr
                 &frame.orientations[i],
                 b.ellipsoid.semi_axes,
                 body_rgb(&b.name),
-                &cam,
+                cam,
             ));
         }
     }
@@ -138,7 +128,7 @@ pub fn render_rgb(scene: &Scene, options: &PngOptions) -> Result<Vec<u8>, ViewEr
         let n = ((len / (rs / 3.0)).ceil() as usize).clamp(1, 10_000);
         for k in 0..=n {
             let p = s[0] + (s[1] - s[0]) * (k as f64 / n as f64);
-            solids.push(solid(p, &eye, [rs; 3], rgb, &cam));
+            solids.push(solid(p, &eye, [rs; 3], rgb, cam));
         }
     }
     for (i, j) in frame.joints.iter().enumerate() {
@@ -148,16 +138,21 @@ pub fn render_rgb(scene: &Scene, options: &PngOptions) -> Result<Vec<u8>, ViewEr
             let c = body_rgb(&scene.bodies[i].name);
             [c[0] / 2 + 40, c[1] / 2 + 30, c[2] / 2 + 30]
         };
-        solids.push(solid(*j, &eye, [rj; 3], rgb, &cam));
+        solids.push(solid(*j, &eye, [rj; 3], rgb, cam));
     }
-    // Fit the frame's image-plane extent into 85 % of the image.
+    solids
+}
+
+/// The solids' extent on the image plane, m: (x0, x1, y0, y1) along the camera's right and
+/// up; an error if it is not finite.
+fn image_extent(solids: &[Solid], cam: &Camera) -> Result<(f64, f64, f64, f64), ViewError> {
     let (mut x0, mut x1, mut y0, mut y1) = (
         f64::INFINITY,
         f64::NEG_INFINITY,
         f64::INFINITY,
         f64::NEG_INFINITY,
     );
-    for s in &solids {
+    for s in solids {
         let (x, y) = (s.c.dot(&cam.right), s.c.dot(&cam.up));
         x0 = x0.min(x - s.ext.0);
         x1 = x1.max(x + s.ext.0);
@@ -167,51 +162,95 @@ pub fn render_rgb(scene: &Scene, options: &PngOptions) -> Result<Vec<u8>, ViewEr
     if !(x0.is_finite() && x1.is_finite() && y0.is_finite() && y1.is_finite()) {
         return Err(ViewError::Option("the frame has no finite extent".into()));
     }
-    let ss = 2u32; // supersampling
-    let (sw, sh) = ((w * ss) as usize, (h * ss) as usize);
-    let scale =
-        (0.85 * sw as f64 / (x1 - x0).max(1e-3)).min(0.85 * sh as f64 / (y1 - y0).max(1e-3));
-    let (xc, yc) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
-    let far = 100.0; // the ray's origin, m in front of the image plane
-    let to_world = |px: usize, py: usize| -> Vector3<f64> {
-        let x = xc + (px as f64 + 0.5 - sw as f64 / 2.0) / scale;
-        let y = yc + (sw as f64 * 0.0 + sh as f64 / 2.0 - py as f64 - 0.5) / scale;
-        cam.right * x + cam.up * y + cam.eye * far
-    };
-    let dir = -cam.eye;
-    let light = (cam.eye * 0.8 - cam.right * 0.45 + cam.up * 0.6).normalize();
-    let mut depth = vec![f64::INFINITY; sw * sh];
-    let mut rgb = vec![0f64; sw * sh * 3];
-    // Background and ground.
-    let (lo, hi) = scene.bounds();
-    let pixel_m = 1.0 / scale;
-    for py in 0..sh {
-        for px in 0..sw {
-            let i = py * sw + px;
-            let mut c = BACKGROUND.map(f64::from);
-            let q = to_world(px, py);
-            if dir.z < -1e-9 {
-                let t = (scene.ground_z - q.z) / dir.z;
-                let g = q + dir * t;
-                if g.x > lo.x - 1.0 && g.x < hi.x + 1.0 && g.y > lo.y - 1.0 && g.y < hi.y + 1.0 {
-                    depth[i] = t;
-                    c = GROUND;
-                    // Grid lines 0.5 m apart, about a pixel wide on the ground.
-                    let wline = pixel_m / (-dir.z).max(0.05) * 0.6;
-                    let on = |v: f64| {
-                        let f = (v / 0.5).rem_euclid(1.0) * 0.5;
-                        f < wline || 0.5 - f < wline
-                    };
-                    if on(g.x) || on(g.y) {
-                        c = GRID;
-                    }
-                }
-            }
-            rgb[3 * i..3 * i + 3].copy_from_slice(&c);
+    Ok((x0, x1, y0, y1))
+}
+
+/// The supersampled image being drawn: its size, the mapping of pixels to the image plane,
+/// the depth of the nearest hit per pixel and the colour per pixel (3 floats).
+struct Canvas<'a> {
+    cam: &'a Camera,
+    /// Width and height, pixels.
+    sw: usize,
+    sh: usize,
+    /// Pixels per metre.
+    scale: f64,
+    /// The image plane point at the centre, m (right, up).
+    xc: f64,
+    yc: f64,
+    /// The ray direction (away from the eye).
+    dir: Vector3<f64>,
+    depth: Vec<f64>,
+    rgb: Vec<f64>,
+}
+
+/// The ray's origin, m in front of the image plane.
+const FAR: f64 = 100.0;
+
+impl<'a> Canvas<'a> {
+    /// A canvas of `sw` x `sh` pixels that fits the extent (x0, x1, y0, y1) into 85 % of it.
+    fn new(cam: &'a Camera, sw: usize, sh: usize, extent: (f64, f64, f64, f64)) -> Canvas<'a> {
+        let (x0, x1, y0, y1) = extent;
+        let scale =
+            (0.85 * sw as f64 / (x1 - x0).max(1e-3)).min(0.85 * sh as f64 / (y1 - y0).max(1e-3));
+        let (xc, yc) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
+        Canvas {
+            cam,
+            sw,
+            sh,
+            scale,
+            xc,
+            yc,
+            dir: -cam.eye,
+            depth: vec![f64::INFINITY; sw * sh],
+            rgb: vec![0f64; sw * sh * 3],
         }
     }
-    for s in &solids {
-        let (cx, cy) = (s.c.dot(&cam.right), s.c.dot(&cam.up));
+
+    /// The origin of pixel (px, py)'s ray, world frame, m.
+    fn to_world(&self, px: usize, py: usize) -> Vector3<f64> {
+        let (sw, sh, scale, cam) = (self.sw, self.sh, self.scale, self.cam);
+        let x = self.xc + (px as f64 + 0.5 - sw as f64 / 2.0) / scale;
+        let y = self.yc + (sw as f64 * 0.0 + sh as f64 / 2.0 - py as f64 - 0.5) / scale;
+        cam.right * x + cam.up * y + cam.eye * FAR
+    }
+
+    /// Every pixel: the background, or the ground (with its grid) around the scene's bounds.
+    fn draw_ground(&mut self, scene: &Scene) {
+        let (lo, hi) = scene.bounds();
+        let pixel_m = 1.0 / self.scale;
+        let dir = self.dir;
+        for py in 0..self.sh {
+            for px in 0..self.sw {
+                let i = py * self.sw + px;
+                let mut c = BACKGROUND.map(f64::from);
+                let q = self.to_world(px, py);
+                if dir.z < -1e-9 {
+                    let t = (scene.ground_z - q.z) / dir.z;
+                    let g = q + dir * t;
+                    if g.x > lo.x - 1.0 && g.x < hi.x + 1.0 && g.y > lo.y - 1.0 && g.y < hi.y + 1.0
+                    {
+                        self.depth[i] = t;
+                        c = GROUND;
+                        // Grid lines 0.5 m apart, about a pixel wide on the ground.
+                        let wline = pixel_m / (-dir.z).max(0.05) * 0.6;
+                        let on = |v: f64| {
+                            let f = (v / 0.5).rem_euclid(1.0) * 0.5;
+                            f < wline || 0.5 - f < wline
+                        };
+                        if on(g.x) || on(g.y) {
+                            c = GRID;
+                        }
+                    }
+                }
+                self.rgb[3 * i..3 * i + 3].copy_from_slice(&c);
+            }
+        }
+    }
+
+    /// The pixel box (px0..px1, py0..py1) that solid `s` may cover.
+    fn pixel_box(&self, s: &Solid) -> (usize, usize, usize, usize) {
+        let (sw, sh, scale, xc, yc) = (self.sw, self.sh, self.scale, self.xc, self.yc);
+        let (cx, cy) = (s.c.dot(&self.cam.right), s.c.dot(&self.cam.up));
         let px0 = (((cx - s.ext.0 - xc) * scale + sw as f64 / 2.0)
             .floor()
             .max(0.0)) as usize;
@@ -226,11 +265,17 @@ pub fn render_rgb(scene: &Scene, options: &PngOptions) -> Result<Vec<u8>, ViewEr
             .ceil()
             .max(0.0) as usize)
             .min(sh);
-        let ud = s.a_inv * dir;
+        (px0, px1, py0, py1)
+    }
+
+    /// Ray-cast solid `s`, lit from `light` (unit), where it is nearer than what is drawn.
+    fn draw_solid(&mut self, s: &Solid, light: &Vector3<f64>) {
+        let (px0, px1, py0, py1) = self.pixel_box(s);
+        let ud = s.a_inv * self.dir;
         let qa = ud.dot(&ud);
         for py in py0..py1 {
             for px in px0..px1 {
-                let q = to_world(px, py);
+                let q = self.to_world(px, py);
                 let u0 = s.a_inv * (q - s.c);
                 let qb = 2.0 * u0.dot(&ud);
                 let qc = u0.dot(&u0) - 1.0;
@@ -239,41 +284,74 @@ pub fn render_rgb(scene: &Scene, options: &PngOptions) -> Result<Vec<u8>, ViewEr
                     continue;
                 }
                 let t = (-qb - disc.sqrt()) / (2.0 * qa);
-                let i = py * sw + px;
-                if t.is_nan() || t >= depth[i] {
+                let i = py * self.sw + px;
+                if t.is_nan() || t >= self.depth[i] {
                     continue;
                 }
-                depth[i] = t;
+                self.depth[i] = t;
                 let u = u0 + ud * t;
                 // The normal: A^{-T} u.
                 let n = (s.a_inv.transpose() * u).normalize();
-                let diffuse = n.dot(&light).max(0.0);
-                let half = (light + cam.eye).normalize();
+                let diffuse = n.dot(light).max(0.0);
+                let half = (light + self.cam.eye).normalize();
                 let spec = n.dot(&half).max(0.0).powi(24) * 0.18;
                 for k in 0..3 {
-                    rgb[3 * i + k] = f64::from(s.rgb[k]) * (0.38 + 0.72 * diffuse) + 255.0 * spec;
+                    self.rgb[3 * i + k] =
+                        f64::from(s.rgb[k]) * (0.38 + 0.72 * diffuse) + 255.0 * spec;
                 }
             }
         }
+    }
+
+    /// The `w` x `h` image: each pixel the rounded mean of its `ss` x `ss` samples.
+    fn downsample(&self, w: u32, h: u32, ss: u32) -> Vec<u8> {
+        let (sw, rgb) = (self.sw, &self.rgb);
+        let mut out = vec![0u8; (w * h * 3) as usize];
+        for y in 0..h as usize {
+            for x in 0..w as usize {
+                for k in 0..3 {
+                    let mut v = 0.0;
+                    for dy in 0..ss as usize {
+                        for dx in 0..ss as usize {
+                            let i = (y * ss as usize + dy) * sw + x * ss as usize + dx;
+                            v += rgb[3 * i + k];
+                        }
+                    }
+                    out[(y * w as usize + x) * 3 + k] =
+                        (v / (ss * ss) as f64).round().clamp(0.0, 255.0) as u8;
+                }
+            }
+        }
+        out
+    }
+}
+
+/// The RGB pixels (row-major, 3 bytes a pixel, top row first) of one frame.
+pub fn render_rgb(scene: &Scene, options: &PngOptions) -> Result<Vec<u8>, ViewError> {
+    let (w, h) = (options.width, options.height);
+    if w == 0 || h == 0 || w > MAX_SIDE || h > MAX_SIDE {
+        return Err(ViewError::Option(format!(
+            "image size {w} x {h}: each side must be 1 to {MAX_SIDE} pixels"
+        )));
+    }
+    let fi = match options.time_s {
+        None => 0,
+        Some(t) => check_time(scene, t)?,
+    };
+    let cam = Camera::new(options.view);
+    let solids = frame_solids(scene, &scene.frames[fi], &options.style, &cam);
+    // Fit the frame's image-plane extent into 85 % of the image.
+    let extent = image_extent(&solids, &cam)?;
+    let ss = 2u32; // supersampling
+    let mut canvas = Canvas::new(&cam, (w * ss) as usize, (h * ss) as usize, extent);
+    let light = (cam.eye * 0.8 - cam.right * 0.45 + cam.up * 0.6).normalize();
+    // Background and ground.
+    canvas.draw_ground(scene);
+    for s in &solids {
+        canvas.draw_solid(s, &light);
     }
     // Average 2 x 2 and round.
-    let mut out = vec![0u8; (w * h * 3) as usize];
-    for y in 0..h as usize {
-        for x in 0..w as usize {
-            for k in 0..3 {
-                let mut v = 0.0;
-                for dy in 0..ss as usize {
-                    for dx in 0..ss as usize {
-                        let i = (y * ss as usize + dy) * sw + x * ss as usize + dx;
-                        v += rgb[3 * i + k];
-                    }
-                }
-                out[(y * w as usize + x) * 3 + k] =
-                    (v / (ss * ss) as f64).round().clamp(0.0, 255.0) as u8;
-            }
-        }
-    }
-    Ok(out)
+    Ok(canvas.downsample(w, h, ss))
 }
 
 /// Encode RGB pixels (3 bytes a pixel, top row first) as a PNG file's bytes.
