@@ -109,21 +109,10 @@ pub enum InverseMotionError {
     },
 }
 
-/// Inverse dynamics of every sample of `motion` (steps in the module doc).
-pub fn inverse_dynamics_of_motion(
-    model: &Model,
-    motion: &Motion,
-    settings: &InverseSettings,
-) -> Result<InverseMotion, InverseMotionError> {
-    motion.validate(model)?;
+/// Step 1: the signals, one column per signal with one value per sample: the root position
+/// (3), then each body's quaternion (nalgebra's order x, y, z, w), sign-continuous.
+fn pose_signals(motion: &Motion, nb: usize) -> Vec<Vec<f64>> {
     let n = motion.time_s.len();
-    if n < 3 {
-        return Err(InverseMotionError::TooShort(n));
-    }
-    let t = &motion.time_s;
-    let nb = model.len();
-    let m = 3 * nb + 3;
-    // Signals: the root position (3), then each body's quaternion (w, x, y, z), sign-continuous.
     let mut cols = vec![vec![0.0; n]; 3 + 4 * nb];
     let mut prev = vec![UnitQuaternion::identity(); nb];
     for (i, c) in motion.frames.iter().enumerate() {
@@ -145,10 +134,23 @@ pub fn inverse_dynamics_of_motion(
             }
         }
     }
+    cols
+}
+
+/// Step 2: the mean sampling rate (Hz) of the times `t`, and each signal low-pass filtered
+/// if `cutoff_hz` is given (the sampling then uniform within [`UNIFORM_SAMPLING_TOLERANCE`]),
+/// the quaternions renormalized.
+fn filter_signals(
+    cols: &mut [Vec<f64>],
+    t: &[f64],
+    nb: usize,
+    cutoff_hz: Option<f64>,
+) -> Result<f64, InverseMotionError> {
+    let n = t.len();
     let dts: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
     let mean = (t[n - 1] - t[0]) / (n - 1) as f64;
     let sample_hz = 1.0 / mean;
-    if let Some(fc) = settings.cutoff_hz {
+    if let Some(fc) = cutoff_hz {
         let (lo, hi) = dts
             .iter()
             .fold((f64::INFINITY, 0.0f64), |(a, b), &d| (a.min(d), b.max(d)));
@@ -169,23 +171,38 @@ pub fn inverse_dynamics_of_motion(
             }
         }
     }
-    let rates: Vec<(Vec<f64>, Vec<f64>)> = cols.iter().map(|c| derivatives(t, c)).collect();
-    let quat = |col: &dyn Fn(usize) -> f64, k: usize| {
-        let o = 3 + 4 * k;
-        Quaternion::new(col(o + 3), col(o), col(o + 1), col(o + 2))
-    };
+    Ok(sample_hz)
+}
+
+/// Body k's quaternion (0-based k) from the signal columns read by `col`.
+fn quat(col: &dyn Fn(usize) -> f64, k: usize) -> Quaternion<f64> {
+    let o = 3 + 4 * k;
+    Quaternion::new(col(o + 3), col(o), col(o + 1), col(o + 2))
+}
+
+/// The filtered posture, the speeds y and the rates ẏ of every sample.
+struct SampleKinematics {
+    /// The posture per sample.
+    postures: Vec<Configuration>,
+    /// (y, ẏ) per sample.
+    speeds: Vec<(Vec<f64>, Vec<f64>)>,
+    /// The coordinates q (root position, then Bryant angles, unwrapped), a column each.
+    angle_cols: Vec<Vec<f64>>,
+}
+
+/// Step 4: from the signals `cols` and their rates (first, second derivative per column),
+/// each sample's posture, y and ẏ, and the coordinates (Bryant angles unwrapped).
+fn sample_kinematics(
+    model: &Model,
+    t: &[f64],
+    cols: &[Vec<f64>],
+    rates: &[(Vec<f64>, Vec<f64>)],
+) -> Result<SampleKinematics, InverseMotionError> {
+    let n = t.len();
+    let nb = model.len();
+    let m = 3 * nb + 3;
     // Bryant angles of the filtered postures, for the report (unwrapped below).
     let mut angle_cols = vec![vec![0.0; n]; m];
-    let mut ws = Workspace::new(model);
-    let mut out = InverseMotion {
-        time_s: t.clone(),
-        q: Vec::with_capacity(n),
-        y: Vec::with_capacity(n),
-        ydot: Vec::with_capacity(n),
-        tau: Vec::with_capacity(n),
-        sample_hz,
-    };
-    let mut loads = Vec::with_capacity(settings.loads.len());
     let mut postures = Vec::with_capacity(n);
     let mut speeds = Vec::with_capacity(n);
     for i in 0..n {
@@ -229,7 +246,26 @@ pub fn inverse_dynamics_of_motion(
     for col in angle_cols.iter_mut().skip(3) {
         unwrap_angles(col);
     }
-    for (i, (cfg, (y, ydot))) in postures.into_iter().zip(speeds).enumerate() {
+    Ok(SampleKinematics {
+        postures,
+        speeds,
+        angle_cols,
+    })
+}
+
+/// Step 5: τ = RNEA(q, y, ẏ) at every sample, under gravity and the loads active then, into
+/// `out` (with q, y and ẏ).
+fn solve_samples(
+    model: &Model,
+    t: &[f64],
+    settings: &InverseSettings,
+    kin: SampleKinematics,
+    out: &mut InverseMotion,
+) -> Result<(), InverseMotionError> {
+    let mut ws = Workspace::new(model);
+    let mut loads = Vec::with_capacity(settings.loads.len());
+    let angle_cols = kin.angle_cols;
+    for (i, (cfg, (y, ydot))) in kin.postures.into_iter().zip(kin.speeds).enumerate() {
         let q: Vec<f64> = angle_cols.iter().map(|c| c[i]).collect();
         loads.clear();
         loads.extend(
@@ -255,6 +291,36 @@ pub fn inverse_dynamics_of_motion(
         out.ydot.push(ydot);
         out.tau.push(tau);
     }
+    Ok(())
+}
+
+/// Inverse dynamics of every sample of `motion` (steps in the module doc).
+pub fn inverse_dynamics_of_motion(
+    model: &Model,
+    motion: &Motion,
+    settings: &InverseSettings,
+) -> Result<InverseMotion, InverseMotionError> {
+    motion.validate(model)?;
+    let n = motion.time_s.len();
+    if n < 3 {
+        return Err(InverseMotionError::TooShort(n));
+    }
+    let t = &motion.time_s;
+    let nb = model.len();
+    let mut cols = pose_signals(motion, nb);
+    let sample_hz = filter_signals(&mut cols, t, nb, settings.cutoff_hz)?;
+    // Step 3: the rates.
+    let rates: Vec<(Vec<f64>, Vec<f64>)> = cols.iter().map(|c| derivatives(t, c)).collect();
+    let kin = sample_kinematics(model, t, &cols, &rates)?;
+    let mut out = InverseMotion {
+        time_s: t.clone(),
+        q: Vec::with_capacity(n),
+        y: Vec::with_capacity(n),
+        ydot: Vec::with_capacity(n),
+        tau: Vec::with_capacity(n),
+        sample_hz,
+    };
+    solve_samples(model, t, settings, kin, &mut out)?;
     Ok(out)
 }
 
