@@ -47,7 +47,6 @@ mod stats;
 mod summary;
 mod text;
 
-pub use crate::simulate::DRIFT_FLOOR_J;
 pub use envelope::{Envelope, Plots, PLOT_POINTS};
 pub use error::OutputError;
 pub use folder::OutputFolder;

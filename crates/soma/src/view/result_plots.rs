@@ -3,7 +3,8 @@
 //! energy, momentum, contacts, joint moments and mass centre, one SVG file each.
 
 use super::chart::{render, time_range, Panel};
-use crate::results::{Envelope, PlotFailure, PlotRenderer, Plots, Summary, DRIFT_FLOOR_J};
+use crate::results::{Envelope, PlotFailure, PlotRenderer, Plots, Summary};
+use crate::simulate::DRIFT_FLOOR_J;
 
 /// soma's plots of a results folder: `energy.svg`, `momentum.svg`, `contacts.svg`,
 /// `joint_moments.svg` and `mass_center.svg` (see [`crate::results::FILES`]).
