@@ -9,25 +9,9 @@
 //! cannot take the process down: a panic inside it becomes an error, without panic text.
 
 use super::ImportError;
+pub use crate::markers::Markers;
 use nalgebra::Vector3;
 use std::path::Path;
-
-/// Marker trajectories from a C3D file (or a TRC file, `super::trc`).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Markers {
-    /// The file (as given).
-    pub file: String,
-    /// The marker names (C3D POINT:LABELS, TRC line 4), trimmed.
-    pub labels: Vec<String>,
-    /// Frames per second.
-    pub rate_hz: f64,
-    /// The length unit as written (C3D POINT:UNITS, TRC Units); positions are in m.
-    pub units: String,
-    /// The first frame's number (C3D frames count from 1).
-    pub first_frame: usize,
-    /// `positions[f][m]`: marker m in frame f, m, in the file's axes; `None` where missing.
-    pub positions: Vec<Vec<Option<Vector3<f64>>>>,
-}
 
 /// Metres per unit of a POINT:UNITS (C3D) or Units (TRC) value: mm, cm, m, in.
 pub(crate) fn unit_scale(units: &str) -> Option<f64> {
@@ -565,18 +549,6 @@ pub fn load_c3d(path: &Path) -> Result<Markers, ImportError> {
 }
 
 impl Markers {
-    /// The time of frame `f`, s, from the first frame.
-    pub fn time(&self, f: usize) -> f64 {
-        f as f64 / self.rate_hz
-    }
-
-    /// How many frames each marker is seen in.
-    pub fn visible_counts(&self) -> Vec<usize> {
-        (0..self.labels.len())
-            .map(|m| self.positions.iter().filter(|r| r[m].is_some()).count())
-            .collect()
-    }
-
     /// The markers as CSV: `frame,time_s,<label>.x_m,<label>.y_m,<label>.z_m,...`, empty
     /// fields where a marker is missing; each column name quoted and neutralized by
     /// [`crate::io::csv_text_field`] (RFC 4180; a leading `= + - @` prefixed with `'`).
