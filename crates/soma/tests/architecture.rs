@@ -25,7 +25,6 @@ const LAYERS: &[&str] = &[
     "markers",
     "ground_reaction",
     "inverse_motion",
-    "ik",
     "simulate",
     "io",
     "anthropometry",
