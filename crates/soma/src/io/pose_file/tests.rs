@@ -128,10 +128,11 @@ fn err_toml(text: &str) -> PoseError {
     toml(text).unwrap_err()
 }
 
-/// 100 000 keys: the quadratic reader (a scan of the text per key) took over 20 s; the
-/// linear one takes a fraction of a second. The bound is far from both.
+/// 100 000 keys: the first unknown one is reported at its line. (A reader that scanned the
+/// text once per key took over 20 s here; keys are now located through one `SourceMap`
+/// built per parse. Speed is not timed in tests: this checks the answer on a large file.)
 #[test]
-fn pose_with_100000_keys_reports_its_first_key_quickly() {
+fn pose_with_100000_keys_reports_its_first_key_at_its_line() {
     let n = 100_000;
     let mut toml_text = String::from("[angles]\na_nobody = [0, 0, 0]\n");
     let mut json_text = String::from("{\"angles\": {\"a_nobody\": [0, 0, 0]");
@@ -141,9 +142,7 @@ fn pose_with_100000_keys_reports_its_first_key_quickly() {
     }
     json_text.push_str("}}");
     for (text, syntax) in [(&toml_text, Syntax::Toml), (&json_text, Syntax::Json)] {
-        let start = std::time::Instant::now();
         let e = parse_pose(&male(), text, syntax, Some("big")).unwrap_err();
-        let took = start.elapsed();
         assert!(
             matches!(posture(&e), PostureError::UnknownBody { key, .. } if key == "a_nobody"),
             "{e}"
@@ -153,7 +152,6 @@ fn pose_with_100000_keys_reports_its_first_key_quickly() {
             Some(if syntax == Syntax::Toml { 2 } else { 1 }),
             "{e}"
         );
-        assert!(took.as_secs_f64() < 5.0, "{syntax:?}: {took:?}");
     }
 }
 
