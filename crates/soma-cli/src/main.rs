@@ -6,6 +6,7 @@ mod dynamics_report;
 mod export;
 mod generate;
 mod import;
+mod inverse;
 mod kinematics_report;
 mod report;
 mod simulate;
@@ -187,7 +188,7 @@ fn inverse_command(args: InverseCommand) -> Result<String, CliError> {
             dynamics_report::inverse(&m, &p, &state, args.format)
                 .map_err(|e| CliError(format!("model {}, state {state}: {}", m.name(), e.0)))
         }
-        (None, Some(motion)) => import::inverse_motion(
+        (None, Some(motion)) => inverse::inverse_motion(
             &m,
             &motion,
             &args.motion_args,
