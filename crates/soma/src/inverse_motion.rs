@@ -14,7 +14,9 @@
 //!    Bj in Bj's frame, from the quaternion q of S_JK: `y_k = 2 vec(q̇ q*)` and
 //!    `ẏ_k = 2 vec(q̈ q*)` (the term q̇ q̇* is a scalar). No Bryant angles are involved, so a
 //!    motion may pass through their singularity (an elbow flexed 90°, cos β = 0).
-//! 5. τ = RNEA(q, y, ẏ) under gravity and the external loads active at t: τ[0..3] the residual
+//! 5. τ = RNEA(q, y, ẏ) under gravity, the external loads active at t and the measured ground
+//!    reactions ([`InverseSettings::measured`], [`crate::ground_reaction`]), each applied at its
+//!    foot's origin in the sample's filtered posture: τ[0..3] the residual
 //!    force on B1 at O1 and τ[3..6] the residual moment (R components, what the surroundings
 //!    supply), τ[3k..3k+3] the moment of Bj = L(Bk) on Bk at their joint, in Bj's frame, N m.
 //!
@@ -27,6 +29,8 @@
 
 use crate::dynamics::TimedLoad;
 use crate::dynamics::{inverse_dynamics, DynamicsError, Forces, Workspace, DEFAULT_GRAVITY};
+use crate::ground_reaction::{AssignedLoads, GroundReactionError};
+use crate::kinematics::{update_positions, Data};
 use crate::kinematics::{Configuration, KinematicsError};
 use crate::model::Model;
 use crate::motion::{Motion, MotionError};
@@ -50,6 +54,9 @@ pub struct InverseSettings {
     pub gravity: Vector3<f64>,
     /// External loads, each active for start <= t <= end.
     pub loads: Vec<TimedLoad>,
+    /// Measured ground reactions assigned to bodies, on the motion's sample times
+    /// ([`crate::ground_reaction::assigned_loads`]); `None`: none.
+    pub measured: Option<AssignedLoads>,
 }
 
 impl Default for InverseSettings {
@@ -58,6 +65,7 @@ impl Default for InverseSettings {
             cutoff_hz: Some(DEFAULT_CUTOFF_HZ),
             gravity: DEFAULT_GRAVITY,
             loads: Vec::new(),
+            measured: None,
         }
     }
 }
@@ -99,6 +107,9 @@ pub enum InverseMotionError {
     /// A filter that cannot be applied.
     #[error(transparent)]
     Filter(#[from] FilterError),
+    /// The measured loads do not fit the motion.
+    #[error(transparent)]
+    Measured(#[from] GroundReactionError),
     /// The dynamics failed at a sample.
     #[error("t = {time} s: {source}")]
     Dynamics {
@@ -263,7 +274,13 @@ fn solve_samples(
     out: &mut InverseMotion,
 ) -> Result<(), InverseMotionError> {
     let mut ws = Workspace::new(model);
-    let mut loads = Vec::with_capacity(settings.loads.len());
+    let measured = settings.measured.as_ref();
+    if let Some(m) = measured {
+        m.check_times(t)?;
+    }
+    let mut loads =
+        Vec::with_capacity(settings.loads.len() + measured.map_or(0, |m| m.series.len()));
+    let mut positions = Data::new(model);
     let angle_cols = kin.angle_cols;
     for (i, (cfg, (y, ydot))) in kin.postures.into_iter().zip(kin.speeds).enumerate() {
         let q: Vec<f64> = angle_cols.iter().map(|c| c[i]).collect();
@@ -275,6 +292,15 @@ fn solve_samples(
                 .filter(|l| t[i] >= l.start && t[i] <= l.end)
                 .map(|l| l.load),
         );
+        if let Some(m) = measured {
+            update_positions(model, &cfg, &mut positions).map_err(|e| {
+                InverseMotionError::Dynamics {
+                    time: t[i],
+                    source: DynamicsError::Kinematics(e),
+                }
+            })?;
+            m.push_loads(i, &positions, &mut loads);
+        }
         let forces = Forces {
             gravity: settings.gravity,
             tau: &[],

@@ -7,6 +7,8 @@
 //! | `bvh.rs` | Biovision Hierarchy `.bvh`: skeleton and motion, any channel order |
 //! | `skeleton.rs` | the mapping of a BVH skeleton onto soma's 17 bodies, the CMU default |
 //! | `c3d.rs` | C3D marker trajectories (points only) |
+//! | `grf.rs` | OpenSim ground-reaction `.mot` / `.sto` (force plates) |
+//! | `external_loads.rs` | OpenSim ExternalLoads `.xml` (which body each plate loads) |
 //! | `trc.rs` | TRC marker trajectories (OpenSim / Motion Analysis, as soma writes them) |
 //!
 //! Every importer returns a [`crate::motion::Motion`] for a given model (or, for C3D and TRC,
@@ -16,6 +18,8 @@
 
 mod bvh;
 mod c3d;
+mod external_loads;
+mod grf;
 mod mapping;
 mod skeleton;
 mod storage;
@@ -23,6 +27,11 @@ mod trc;
 
 pub use bvh::{parse_bvh, Bvh, BvhAxes, BvhJoint, Channel, MAX_BVH_DEPTH};
 pub use c3d::{load_c3d, parse_c3d, Markers};
+pub use external_loads::{
+    load_external_loads, parse_external_loads, soma_body_of, ExternalForceEntry, ExternalLoads,
+    MAX_XML_BYTES, MAX_XML_DEPTH,
+};
+pub use grf::{grf_from_storage, load_grf, parse_grf, plate_columns, GrfFile, PlateColumns};
 pub use mapping::{CoordinateMapping, JointMap, RotationStep, SignedAxis, OPENSIM_FULL_BODY};
 pub use skeleton::{reference_axis, smallest_rotation, Align, SegmentMap, SkeletonMapping, CMU};
 pub use storage::{parse_storage, Storage};

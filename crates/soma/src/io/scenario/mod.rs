@@ -62,6 +62,7 @@ impl Scenario {
             cutoff_hz,
             gravity: self.setup.gravity,
             loads: self.setup.loads.clone(),
+            measured: None,
         })
     }
 }
