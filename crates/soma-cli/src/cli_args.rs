@@ -269,6 +269,8 @@ pub struct InverseCommand {
     /// built-in name, e.g. `lift`).
     #[arg(long = "loads-from")]
     pub loads_from: Option<String>,
+    #[command(flatten)]
+    pub grf_args: crate::inverse::GrfArgs,
     /// With --motion: write the joint moments CSV here (atomically).
     #[arg(short = 'o', long)]
     pub output: Option<String>,

@@ -179,9 +179,10 @@ fn inverse_command(args: InverseCommand) -> Result<String, CliError> {
                 || args.cutoff.is_some()
                 || args.no_filter
                 || args.loads_from.is_some()
+                || args.grf_args.any()
             {
                 return Err(CliError(
-                    "-o, --cutoff, --no-filter and --loads-from are for --motion; --state gives one state's moments".into(),
+                    "-o, --cutoff, --no-filter, --loads-from, --grf, --external-loads, --grf-threshold and --per-kg are for --motion; --state gives one state's moments".into(),
                 ));
             }
             let p = load_pose(&m, Path::new(&state))?;
@@ -195,6 +196,7 @@ fn inverse_command(args: InverseCommand) -> Result<String, CliError> {
             args.cutoff,
             args.no_filter,
             args.loads_from.as_deref(),
+            &args.grf_args,
             args.output.as_deref(),
             args.format,
         ),

@@ -380,6 +380,29 @@ impl InverseMotion {
         s
     }
 
+    /// [`InverseMotion::moments_csv`] per kilogram of `model`'s mass: every value divided by
+    /// it, the columns `root.fx_N_per_kg`.., `<joint>.mx_Nm_per_kg`.. (N/kg, N m/kg).
+    pub fn moments_csv_per_kg(&self, model: &Model) -> String {
+        let per = InverseMotion {
+            tau: self
+                .tau
+                .iter()
+                .map(|r| r.iter().map(|v| v / model.total_mass()).collect())
+                .collect(),
+            ..self.clone()
+        };
+        let csv = per.moments_csv(model);
+        let (head, rest) = csv.split_once('\n').unwrap_or((&csv, ""));
+        let head: Vec<String> = head
+            .split(',')
+            .map(|c| match c {
+                "time_s" => c.to_string(),
+                _ => format!("{c}_per_kg"),
+            })
+            .collect();
+        format!("{}\n{rest}", head.join(","))
+    }
+
     /// The largest norm of each triple of τ and its time, `(peak, t s)`: index 0 the root
     /// residual force (N), index k the moment at body k's joint (N m; for k = 1 the root
     /// residual moment).

@@ -30,7 +30,7 @@ pub use assign::{
     assign_explicit, assign_nearest_foot, loaded_runs, LoadedInterval, DEFAULT_THRESHOLD_N,
 };
 pub use filter::{assigned_loads, AssignedLoads, LoadSeries, GRF_TIME_TOLERANCE};
-pub use residual::{root_residual, RootResidual};
+pub use residual::{mean_com_height, root_residual, RootResidual};
 
 /// One force plate's record.
 #[derive(Debug, Clone, PartialEq)]

@@ -8,7 +8,29 @@
 //! Without measured ground reactions the residual is the whole ground load (about m g); with
 //! them it is what the measured loads, the model's masses and the kinematics disagree on.
 
+use crate::kinematics::{update_positions, Data};
+use crate::model::Model;
+use crate::motion::Motion;
 use nalgebra::Vector3;
+
+/// The mean height (R's z), m, of the whole-body mass centre over the frames of `motion`;
+/// `None` if a frame does not fit the model.
+pub fn mean_com_height(model: &Model, motion: &Motion) -> Option<f64> {
+    let mut data = Data::new(model);
+    let m = model.total_mass();
+    let mut sum = 0.0;
+    for c in &motion.frames {
+        update_positions(model, c, &mut data).ok()?;
+        let z: f64 = model
+            .bodies()
+            .iter()
+            .zip(&data.p_OGk_0)
+            .map(|(b, g)| b.mass * g.z)
+            .sum();
+        sum += z / m;
+    }
+    Some(sum / motion.frames.len().max(1) as f64)
+}
 
 /// RMS and peak of the root residual over a trial.
 #[derive(Debug, Clone, Copy, PartialEq)]

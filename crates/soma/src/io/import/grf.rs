@@ -275,18 +275,26 @@ pub fn grf_from_storage(
     })
 }
 
-/// An OpenSim GRF file's text (`file` names it in messages), every plate found from the
-/// labels, in OpenSim's ground axes ([`LabAxes::OPENSIM`]).
-pub fn parse_grf(text: &str, file: &str) -> Result<GrfFile, ImportError> {
+/// An OpenSim GRF file's text (`file` names it in messages), in OpenSim's ground axes
+/// ([`LabAxes::OPENSIM`]): the plates `columns` (as an ExternalLoads file names them), or
+/// with `None` every plate found from the labels ([`plate_columns`]).
+pub fn parse_grf(
+    text: &str,
+    file: &str,
+    columns: Option<&[PlateColumns]>,
+) -> Result<GrfFile, ImportError> {
     let t = super::storage::parse_storage(&renamed_repeats(text), file)?;
-    let cols = plate_columns(&t)?;
-    grf_from_storage(&t, &cols, &LabAxes::OPENSIM)
+    match columns {
+        Some(c) => grf_from_storage(&t, c, &LabAxes::OPENSIM),
+        None => grf_from_storage(&t, &plate_columns(&t)?, &LabAxes::OPENSIM),
+    }
 }
 
-/// Read an OpenSim GRF `.mot`/`.sto` file (bounded reading) and every plate in it.
-pub fn load_grf(path: &Path) -> Result<GrfFile, ImportError> {
+/// Read an OpenSim GRF `.mot`/`.sto` file (bounded reading): the plates `columns`, or every
+/// plate found from the labels ([`parse_grf`]).
+pub fn load_grf(path: &Path, columns: Option<&[PlateColumns]>) -> Result<GrfFile, ImportError> {
     let text = super::read_text(path)?;
-    parse_grf(&text, &path.display().to_string())
+    parse_grf(&text, &path.display().to_string(), columns)
 }
 
 #[cfg(test)]
@@ -306,12 +314,12 @@ mod tests {
             s.push_str(r);
             s.push('\n');
         }
-        parse_grf(&s, "t.mot")
+        parse_grf(&s, "t.mot", None)
     }
 
     #[test]
     fn gait2392_plates_and_first_row() {
-        let g = load_grf(Path::new(GAIT2392)).unwrap();
+        let g = load_grf(Path::new(GAIT2392), None).unwrap();
         let r = &g.reactions;
         assert!(g.warnings.is_empty());
         assert_eq!(r.time_s.len(), 1501);
@@ -409,7 +417,7 @@ mod tests {
         // Huge numbers are finite numbers: read, not an error.
         let g = grf(l, &["0 1e300 2 3 4 5 6"]).unwrap();
         assert_eq!(g.reactions.plates[0].force[0].x, 1e300);
-        let e = parse_grf("not a storage file", "x.mot").unwrap_err();
+        let e = parse_grf("not a storage file", "x.mot", None).unwrap_err();
         assert!(e.message.contains("endheader"), "{e}");
     }
 }
