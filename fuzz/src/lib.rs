@@ -19,6 +19,7 @@ use soma::io::import::parse_trc_bytes;
 use soma::io::import::CoordinateMapping;
 use soma::io::import::SkeletonMapping;
 use soma::io::import::{parse_bvh, Bvh};
+use soma::io::import::{parse_external_loads, parse_grf};
 use soma::io::import::{parse_motion, ImportOptions, MotionFormat};
 use soma::io::import::{parse_storage, Storage};
 use soma::io::model_file::{parse_model, Syntax};
@@ -91,7 +92,31 @@ pub const TARGETS: &[Target] = &[
         name: "trc",
         run: trc,
     },
+    Target {
+        name: "grf",
+        run: grf,
+    },
+    Target {
+        name: "external_loads",
+        run: external_loads,
+    },
 ];
+
+/// A ground-reaction file as `soma inverse --grf FILE.mot` reads it: the Storage table, every
+/// plate found from its labels, in soma's axes.
+pub fn grf(data: &[u8]) {
+    if let Some(t) = text(data) {
+        report(parse_grf(t, "fuzz.mot", None));
+    }
+}
+
+/// An OpenSim ExternalLoads file as `soma inverse --external-loads FILE.xml` reads it, for the
+/// default model (its datafile is not opened).
+pub fn external_loads(data: &[u8]) {
+    if let Some(t) = text(data) {
+        report(parse_external_loads(t, "fuzz.xml", default_model()));
+    }
+}
 
 /// The text of a file as the CLI reads it (`std::fs::read_to_string`): bytes that are not
 /// UTF-8 are an error there, before any parser sees them.
