@@ -33,7 +33,7 @@ pub struct GrfArgs {
     #[arg(long = "external-loads")]
     pub external_loads: Option<String>,
     /// A plate is loaded while its vertical force exceeds this, N [default: 20].
-    #[arg(long = "grf-threshold")]
+    #[arg(long = "grf-threshold", allow_hyphen_values = true)]
     pub grf_threshold: Option<f64>,
     /// With --motion: moments in N m/kg and the root residual force in N/kg (divided by the
     /// model's mass).
