@@ -63,7 +63,7 @@ fn uniform_rate(t: &[f64]) -> Result<f64, GroundReactionError> {
         .enumerate()
         .map(|(i, &ti)| (ti - (t[0] + i as f64 * dt)).abs())
         .fold(0.0, f64::max);
-    if !(dt > 0.0) || worst > GRF_TIME_TOLERANCE * dt {
+    if dt.is_nan() || dt <= 0.0 || worst > GRF_TIME_TOLERANCE * dt {
         return Err(GroundReactionError::NonUniform {
             interval_s: dt,
             deviation_s: worst,
@@ -73,6 +73,7 @@ fn uniform_rate(t: &[f64]) -> Result<f64, GroundReactionError> {
 }
 
 /// The six columns (F, M_O) of plate `p` on the GRF's base, zero outside `runs`.
+#[allow(clippy::needless_range_loop)] // six columns filled from one sample
 fn zeroed_columns(grf: &GroundReactions, p: usize, runs: &[&LoadedInterval]) -> [Vec<f64>; 6] {
     let n = grf.time_s.len();
     let mut cols: [Vec<f64>; 6] = std::array::from_fn(|_| vec![0.0; n]);
