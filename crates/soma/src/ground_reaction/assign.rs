@@ -228,3 +228,77 @@ mod tests {
         assert_eq!(interpolate(&t, &v, -0.1), None);
     }
 }
+
+#[cfg(test)]
+mod nearest_tests {
+    use super::*;
+    use crate::anthropometry::load_builtin;
+    use crate::ground_reaction::Plate;
+    use crate::kinematics::Configuration;
+
+    /// Standing still, feet 0.156 m apart: a plate whose centre of pressure is under the left
+    /// foot's mass centre goes to the left foot, then (a second footfall) under the right one
+    /// to the right foot; the distances are the hand values.
+    #[test]
+    fn each_footfall_to_the_nearer_foot() {
+        let m = load_builtin("huston-male-50").unwrap();
+        let c = Configuration::reference(&m);
+        let mut d = Data::new(&m);
+        update_positions(&m, &c, &mut d).unwrap();
+        let (gr, gl) = (d.p_OGk_0[13], d.p_OGk_0[16]);
+        let motion = Motion {
+            source: "still".into(),
+            time_s: vec![0.0, 0.5, 1.0],
+            frames: vec![c; 3],
+        };
+        let n = 101;
+        let t: Vec<f64> = (0..n).map(|i| i as f64 * 0.01).collect();
+        let cop = t
+            .iter()
+            .map(|&x| {
+                if x < 0.5 {
+                    gl + Vector3::new(0.02, 0.0, 0.0)
+                } else {
+                    gr
+                }
+            })
+            .collect();
+        let force = t
+            .iter()
+            .map(|&x| {
+                Vector3::new(
+                    0.0,
+                    0.0,
+                    if (0.48..0.52).contains(&x) {
+                        0.0
+                    } else {
+                        400.0
+                    },
+                )
+            })
+            .collect();
+        let grf = GroundReactions {
+            source: "p".into(),
+            time_s: t,
+            plates: vec![Plate {
+                name: String::new(),
+                force,
+                cop,
+                free_moment: vec![Vector3::zeros(); n],
+            }],
+        };
+        let (iv, unused) = assign_nearest_foot(&m, &motion, &grf, 20.0).unwrap();
+        assert!(unused.is_empty());
+        assert_eq!(iv.len(), 2);
+        assert_eq!((iv[0].body, iv[0].first, iv[0].last), (17, 0, 47));
+        assert_eq!((iv[1].body, iv[1].first, iv[1].last), (14, 52, 100));
+        let (near, far) = iv[0].distances_m.unwrap();
+        let sep = (gl - gr).xy().norm();
+        assert!((near - 0.02).abs() < 1e-9, "{near}");
+        assert!(
+            (far - (sep * sep + 0.02 * 0.02).sqrt()).abs() < 1e-9,
+            "{far}"
+        );
+        assert!((sep - 0.156).abs() < 1e-4, "{sep}"); // hips at y = ±0.078 m
+    }
+}
