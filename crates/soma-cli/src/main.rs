@@ -6,6 +6,7 @@ mod dynamics_report;
 mod export;
 mod generate;
 mod import;
+mod inverse;
 mod kinematics_report;
 mod report;
 mod simulate;
@@ -178,22 +179,24 @@ fn inverse_command(args: InverseCommand) -> Result<String, CliError> {
                 || args.cutoff.is_some()
                 || args.no_filter
                 || args.loads_from.is_some()
+                || args.grf_args.any()
             {
                 return Err(CliError(
-                    "-o, --cutoff, --no-filter and --loads-from are for --motion; --state gives one state's moments".into(),
+                    "-o, --cutoff, --no-filter, --loads-from, --grf, --external-loads, --grf-threshold and --per-kg are for --motion; --state gives one state's moments".into(),
                 ));
             }
             let p = load_pose(&m, Path::new(&state))?;
             dynamics_report::inverse(&m, &p, &state, args.format)
                 .map_err(|e| CliError(format!("model {}, state {state}: {}", m.name(), e.0)))
         }
-        (None, Some(motion)) => import::inverse_motion(
+        (None, Some(motion)) => inverse::inverse_motion(
             &m,
             &motion,
             &args.motion_args,
             args.cutoff,
             args.no_filter,
             args.loads_from.as_deref(),
+            &args.grf_args,
             args.output.as_deref(),
             args.format,
         ),
