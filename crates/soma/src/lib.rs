@@ -32,6 +32,7 @@ pub mod check;
 pub mod dynamics;
 mod fast_math;
 pub mod ground_reaction;
+pub mod ik;
 pub mod inertia;
 pub mod inverse_motion;
 pub mod io;

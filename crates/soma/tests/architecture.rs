@@ -25,6 +25,7 @@ const LAYERS: &[&str] = &[
     "markers",
     "ground_reaction",
     "inverse_motion",
+    "ik",
     "simulate",
     "io",
     "anthropometry",

@@ -16,6 +16,7 @@ pub mod atomic;
 pub mod export;
 pub mod import;
 pub mod located;
+pub mod marker_set;
 pub mod model_file;
 pub mod read;
 
