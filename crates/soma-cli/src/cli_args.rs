@@ -136,6 +136,11 @@ pub enum Command {
     /// A motion file (.mot, .sto, .bvh) or marker file (.c3d, .trc): a summary; with -o, the motion as
     /// a soma .mot, or the markers as .csv or .trc (docs/motion-import.md).
     Import(ImportCommand),
+    /// Inverse kinematics: a marker file (.trc, .c3d) fitted frame by frame with a marker set
+    /// (docs/ik.md, docs/marker-sets.md); writes a soma .mot:
+    /// `soma ik walk.trc --marker-set gait2392 -o walk.mot`.
+    #[command(allow_negative_numbers = true)]
+    Ik(IkCommand),
     /// The partial angular velocity array in a pose, laid out like Huston's Table 11.6.
     Partials {
         /// A built-in model name or a model file [default: huston-male-50].
@@ -291,6 +296,43 @@ pub struct ImportCommand {
     pub output: Option<String>,
 }
 
+/// The arguments of `soma ik`.
+#[derive(clap::Args, Debug)]
+pub struct IkCommand {
+    /// The marker file (.trc or .c3d).
+    pub markers: String,
+    /// The motion to write (a soma .mot, atomically).
+    #[arg(short = 'o', long)]
+    pub output: String,
+    /// A built-in marker set (gait2392, plug-in-gait-lower, plug-in-gait-full) or a marker-set
+    /// file (docs/marker-sets.md).
+    #[arg(long = "marker-set")]
+    pub marker_set: String,
+    /// A built-in model name or a model file [default: huston-male-50].
+    #[arg(long)]
+    pub model: Option<String>,
+    /// A weights file (`[weights] "R.ASIS" = 10`) over the marker set's weights.
+    #[arg(long)]
+    pub weights: Option<String>,
+    /// The marker file's up axis (x, y, z, -x, -y, -z) [default: the marker set's, else y for
+    /// .trc (OpenSim), z for .c3d].
+    #[arg(long = "lab-up", allow_hyphen_values = true)]
+    pub lab_up: Option<String>,
+    /// The marker file's forward axis (the direction of walking) [default: the marker set's,
+    /// else x].
+    #[arg(long = "lab-forward", allow_hyphen_values = true)]
+    pub lab_forward: Option<String>,
+    /// Fit only the frames from this time on, s (from the file's first frame).
+    #[arg(long)]
+    pub start: Option<f64>,
+    /// Fit only the frames up to this time, s.
+    #[arg(long)]
+    pub end: Option<f64>,
+    /// Write the per-frame marker errors here (CSV: time, markers, RMS, max, worst marker).
+    #[arg(long)]
+    pub errors: Option<String>,
+}
+
 /// The arguments of `soma generate`.
 #[derive(clap::Args, Debug)]
 pub struct GenerateCommand {
@@ -311,6 +353,20 @@ pub struct GenerateCommand {
     /// geometric model instead of a table.
     #[arg(long)]
     pub measurements: Option<String>,
+    /// A static trial (.trc or .c3d): Huston's model (--sex, default male) scaled segment by
+    /// segment from its marker distances, as OpenSim's scale tool does (docs/ik.md); needs
+    /// --marker-set and --mass.
+    #[arg(long = "static")]
+    pub static_trial: Option<String>,
+    /// With --static: the marker set (a built-in name or a file).
+    #[arg(long = "marker-set")]
+    pub marker_set: Option<String>,
+    /// With --static: average the trial from this time, s.
+    #[arg(long)]
+    pub start: Option<f64>,
+    /// With --static: average the trial up to this time, s.
+    #[arg(long)]
+    pub end: Option<f64>,
     /// Write to this file (atomically) instead of standard output.
     #[arg(short = 'o', long)]
     pub output: Option<String>,

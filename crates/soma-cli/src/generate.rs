@@ -7,6 +7,7 @@ use crate::CliError;
 use soma::anthropometry::geometric::load_measurements;
 use soma::anthropometry::geometric::yeadon_model;
 use soma::anthropometry::scaling::Subject;
+use soma::anthropometry::static_scaling::scale_from_static;
 use soma::anthropometry::tables::{generate, generated_toml, Sex, TableKind};
 use std::path::Path;
 
@@ -22,11 +23,20 @@ pub struct Request {
     pub table: Option<String>,
     /// --measurements FILE.
     pub measurements: Option<String>,
+    /// --static FILE.
+    pub static_trial: Option<String>,
+    /// --marker-set NAME|FILE.
+    pub marker_set: Option<String>,
+    /// --start, --end (s), with --static.
+    pub window: (Option<f64>, Option<f64>),
 }
 
 /// A table model (--stature, --mass, --sex, optional --table) or a geometric model
 /// (--measurements, optional --mass); anything else is a clear error.
 pub fn dispatch(r: Request, output: Option<&str>) -> Result<String, CliError> {
+    if let Some(file) = &r.static_trial {
+        return run_static(&r, file, output);
+    }
     if let Some(file) = &r.measurements {
         for (given, flag) in [
             (r.stature.is_some(), "--stature"),
@@ -63,6 +73,71 @@ pub fn dispatch(r: Request, output: Option<&str>) -> Result<String, CliError> {
             missing.join(", ")
         ))),
     }
+}
+
+/// Huston's model (by --sex, default male) scaled from a static trial (`soma::anthropometry::
+/// static_scaling`), with --marker-set and --mass.
+fn run_static(r: &Request, file: &str, output: Option<&str>) -> Result<String, CliError> {
+    for (given, flag) in [
+        (r.stature.is_some(), "--stature"),
+        (r.table.is_some(), "--table"),
+        (r.measurements.is_some(), "--measurements"),
+    ] {
+        if given {
+            return Err(CliError(format!(
+                "{flag} does not apply with --static {file}: the segment lengths come from the static trial's marker distances"
+            )));
+        }
+    }
+    let (Some(set_arg), Some(mass)) = (&r.marker_set, r.mass) else {
+        return Err(CliError(format!(
+            "--static {file} needs --marker-set NAME|FILE and --mass KG"
+        )));
+    };
+    let base = match r.sex.as_deref().map(str::to_ascii_lowercase).as_deref() {
+        None | Some("male") | Some("m") => "huston-male-50",
+        Some("female") | Some("f") => "huston-female-50",
+        Some(other) => return Err(CliError(format!("--sex {other}: must be male or female"))),
+    };
+    let model = crate::resolve_model(base)?;
+    let set = crate::ik::marker_set(&model, set_arg, None)?;
+    let markers = crate::ik::load_markers(file)?;
+    let name = Path::new(file)
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("subject")
+        .to_string();
+    let s = scale_from_static(&model, &set, &markers, mass, r.window, &name)?;
+    for w in &s.warnings {
+        eprintln!("soma: warning: {}", crate::printable(w));
+    }
+    let text = soma::io::model_file::to_toml(&s.model);
+    let mut report = format!(
+        "scaled {base} from {file} ({} frames averaged) with marker set {}, mass {mass:.3} kg: stature {:.3} m\n",
+        s.frames, set.name, s.stature_m
+    );
+    for f in &s.factors {
+        let pairs: Vec<String> = f.pairs.iter().map(|(a, b)| format!("{a}-{b}")).collect();
+        report.push_str(&format!(
+            "  {:<7} {:.4}  ({}: {:.1} mm in the trial, {:.1} mm on the model)\n",
+            f.measurement,
+            f.factor,
+            pairs.join(", "),
+            f.subject_m * 1000.0,
+            f.model_m * 1000.0
+        ));
+    }
+    let Some(path) = output else {
+        eprint!("{}", crate::printable(&report));
+        return Ok(text);
+    };
+    write_atomic(Path::new(path), &text)?;
+    Ok(format!(
+        "{report}wrote {path}: {} ({} bodies, {:.3} kg)\n",
+        s.model.name(),
+        s.model.len(),
+        s.model.total_mass()
+    ))
 }
 
 /// Yeadon's model from a measurement file, optionally scaled to a measured mass (kg).

@@ -273,7 +273,7 @@ impl MotionSummary<'_> {
 
 /// The soma `.mot` of a motion: the columns `soma simulate` writes (root_tx.. in OpenSim
 /// axes, m; `<joint>_alpha/_beta/_gamma`, deg), readable by `soma import` and OpenSim.
-fn soma_mot(model: &Model, m: &Motion) -> Result<String, CliError> {
+pub(crate) fn soma_mot(model: &Model, m: &Motion) -> Result<String, CliError> {
     let mut s = format!(
         "{}\nversion=1\nnRows={}\nnColumns={}\ninDegrees=yes\nConverted by soma import from {}; columns as soma simulate's trajectory.mot (docs/motion-import.md).\nendheader\ntime",
         m.source.split_whitespace().next().unwrap_or("motion"),

@@ -5,6 +5,7 @@ mod cli_args;
 mod dynamics_report;
 mod export;
 mod generate;
+mod ik;
 mod import;
 mod kinematics_report;
 mod report;
@@ -15,8 +16,8 @@ mod view;
 use clap::Parser;
 pub use cli_args::Format;
 use cli_args::{
-    Cli, Command, GenerateCommand, ImportCommand, InertiaCommand, InverseCommand, PlotCommand,
-    SimulateCommand, StudyCommand, ViewCommand,
+    Cli, Command, GenerateCommand, IkCommand, ImportCommand, InertiaCommand, InverseCommand,
+    PlotCommand, SimulateCommand, StudyCommand, ViewCommand,
 };
 use soma::anthropometry::DEFAULT_MODEL;
 use soma::io::pose_file::load_pose;
@@ -77,6 +78,7 @@ fn run(command: Command) -> Result<(String, u8), CliError> {
         }
         Command::Inverse(args) => inverse_command(args),
         Command::Import(args) => import_command(args),
+        Command::Ik(args) => ik_command(args),
         Command::Partials {
             model,
             pose,
@@ -209,6 +211,23 @@ fn import_command(args: ImportCommand) -> Result<String, CliError> {
     import::import(&m, &args.file, &args.motion_args, args.output.as_deref())
 }
 
+/// `soma ik`: a marker file fitted by inverse kinematics, written as a soma .mot.
+fn ik_command(args: IkCommand) -> Result<String, CliError> {
+    let m = resolve_model(args.model.as_deref().unwrap_or(DEFAULT_MODEL))?;
+    ik::run(
+        &m,
+        &ik::IkRequest {
+            markers: &args.markers,
+            output: &args.output,
+            marker_set: &args.marker_set,
+            weights: args.weights.as_deref(),
+            lab: (args.lab_up.as_deref(), args.lab_forward.as_deref()),
+            window: (args.start, args.end),
+            errors: args.errors.as_deref(),
+        },
+    )
+}
+
 /// `soma generate`: a model from a segment table or from measurements.
 fn generate_command(args: GenerateCommand) -> Result<String, CliError> {
     generate::dispatch(
@@ -218,6 +237,9 @@ fn generate_command(args: GenerateCommand) -> Result<String, CliError> {
             sex: args.sex,
             table: args.table,
             measurements: args.measurements,
+            static_trial: args.static_trial,
+            marker_set: args.marker_set,
+            window: (args.start, args.end),
         },
         args.output.as_deref(),
     )

@@ -11,6 +11,7 @@ pub use crate::io::model_file::{
 
 pub mod geometric;
 pub mod scaling;
+pub mod static_scaling;
 pub mod tables;
 
 #[cfg(test)]

@@ -1,7 +1,9 @@
 //! The fixed data of one fit (the model, the markers used, each body's chain) and the storage
 //! reused from frame to frame, so that the per-frame loop allocates nothing.
 
-use super::marker_set::{MarkerDef, MarkerSet};
+use super::marker_set::MarkerDef;
+#[cfg(test)]
+use super::marker_set::MarkerSet;
 use super::IkOptions;
 use crate::kinematics::{Configuration, Data};
 use crate::model::Model;
@@ -23,6 +25,7 @@ pub(super) struct Problem<'a> {
 
 impl<'a> Problem<'a> {
     /// Every marker of the set with a positive weight, its column its index in the set.
+    #[cfg(test)]
     pub(super) fn new(model: &'a Model, set: &MarkerSet, opts: &IkOptions) -> Problem<'a> {
         let picked: Vec<(usize, MarkerDef)> = set
             .markers
