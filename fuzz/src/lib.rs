@@ -91,6 +91,10 @@ pub const TARGETS: &[Target] = &[
         name: "trc",
         run: trc,
     },
+    Target {
+        name: "marker_set",
+        run: marker_set,
+    },
 ];
 
 /// The text of a file as the CLI reads it (`std::fs::read_to_string`): bytes that are not
@@ -267,5 +271,28 @@ pub fn trc(data: &[u8]) {
             black_box(m.to_trc("fuzz.trc"));
         }
         Err(e) => report::<(), _>(Err(e)),
+    }
+}
+
+/// A marker-set file in TOML against the default model (`soma ik --marker-set FILE`), and the
+/// same text as a weights file (`--weights FILE`) applied to the built-in gait2392 set.
+pub fn marker_set(data: &[u8]) {
+    use soma::io::marker_set::{
+        apply_weights, builtin_marker_set, parse_marker_set, parse_weights,
+    };
+    if let Some(t) = text(data) {
+        report(parse_marker_set(
+            default_model(),
+            t,
+            Syntax::Toml,
+            "fuzz.toml",
+        ));
+        if let Ok(w) = parse_weights(t, Syntax::Toml, "fuzz.toml") {
+            if let Some(Ok(mut set)) =
+                builtin_marker_set("gait2392").map(|b| b.load(default_model()))
+            {
+                report(apply_weights(&mut set, &w, "fuzz.toml"));
+            }
+        }
     }
 }
