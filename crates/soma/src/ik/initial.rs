@@ -29,7 +29,7 @@ pub(super) fn rigid_fit(
     let mut s = svd.singular_values;
     s.as_mut_slice().sort_by(|a, b| b.total_cmp(a));
     // Points on a line leave the rotation about it undetermined.
-    if !(s[1] > 1e-9 * s[0].max(1e-300)) {
+    if s[1].is_nan() || s[1] <= 1e-9 * s[0].max(1e-300) {
         return None;
     }
     let v = v_t.transpose();
