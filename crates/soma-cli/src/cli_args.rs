@@ -361,6 +361,11 @@ pub struct GenerateCommand {
     /// With --static: the marker set (a built-in name or a file).
     #[arg(long = "marker-set")]
     pub marker_set: Option<String>,
+    /// With --static: also write the marker set placed on the scaled subject (each marker
+    /// moved to where the static trial shows it on its body, as OpenSim's marker placer does),
+    /// for `soma ik --model OUT --marker-set FILE`.
+    #[arg(long = "placed-markers")]
+    pub placed_markers: Option<String>,
     /// With --static: average the trial from this time, s.
     #[arg(long)]
     pub start: Option<f64>,

@@ -29,6 +29,8 @@ pub struct Request {
     pub marker_set: Option<String>,
     /// --start, --end (s), with --static.
     pub window: (Option<f64>, Option<f64>),
+    /// --placed-markers FILE, with --static.
+    pub placed_markers: Option<String>,
 }
 
 /// A table model (--stature, --mass, --sex, optional --table) or a geometric model
@@ -127,6 +129,9 @@ fn run_static(r: &Request, file: &str, output: Option<&str>) -> Result<String, C
             f.model_m * 1000.0
         ));
     }
+    if let Some(out) = &r.placed_markers {
+        report.push_str(&place(&s.model, set_arg, &markers, file, r.window, out)?);
+    }
     let Some(path) = output else {
         eprint!("{}", crate::printable(&report));
         return Ok(text);
@@ -137,6 +142,42 @@ fn run_static(r: &Request, file: &str, output: Option<&str>) -> Result<String, C
         s.model.name(),
         s.model.len(),
         s.model.total_mass()
+    ))
+}
+
+/// The marker set placed on the scaled model from the static trial, written to `out`; the
+/// report's line.
+fn place(
+    model: &soma::model::Model,
+    set_arg: &str,
+    markers: &soma::markers::Markers,
+    file: &str,
+    window: (Option<f64>, Option<f64>),
+    out: &str,
+) -> Result<String, CliError> {
+    let set = crate::ik::marker_set(model, set_arg, None)?;
+    let opts = soma::ik::IkOptions {
+        lab_axes: crate::ik::lab_axes(file, &set, (None, None))?,
+        start_s: window.0,
+        end_s: window.1,
+        ..soma::ik::IkOptions::default()
+    };
+    let (placed, fit) = soma::ik::place_markers(model, &set, markers, &opts)
+        .map_err(|e| CliError(e.to_string()))?;
+    write_atomic(
+        Path::new(out),
+        &soma::io::marker_set::marker_set_toml(model, &placed),
+    )?;
+    let fitted: Vec<f64> = fit
+        .frames
+        .iter()
+        .filter_map(|f| f.error.map(|e| e.rms_m))
+        .collect();
+    let mean = fitted.iter().sum::<f64>() / fitted.len().max(1) as f64;
+    Ok(format!(
+        "wrote {out}: marker set {} placed on the subject (static fit before placement: RMS {:.2} cm)\n",
+        set.name,
+        mean * 100.0
     ))
 }
 

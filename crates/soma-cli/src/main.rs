@@ -240,6 +240,7 @@ fn generate_command(args: GenerateCommand) -> Result<String, CliError> {
             static_trial: args.static_trial,
             marker_set: args.marker_set,
             window: (args.start, args.end),
+            placed_markers: args.placed_markers,
         },
         args.output.as_deref(),
     )

@@ -160,3 +160,71 @@ fn static_trial_scales_the_model() {
     // scales its heights too, and Huston's sole is deep).
     assert!(s.stature_m > 1.75 && s.stature_m < 1.95, "{}", s.stature_m);
 }
+
+/// Knee flexion (the shank's axis in the thigh's sagittal plane) against OpenSim's
+/// -knee_angle: (correlation, RMS difference in degrees) over OpenSim's 0.5 to 2.5 s.
+fn knee_against_opensim(
+    model: &soma::Model,
+    motion: &soma::motion::Motion,
+    joint: &str,
+    column: &str,
+) -> (f64, f64) {
+    let (names, rows) = mot("subject01_walk1_ik.mot");
+    let ot: Vec<f64> = rows.iter().map(|r| r[0]).collect();
+    let c = names.iter().position(|n| n == column).unwrap();
+    let oy: Vec<f64> = rows.iter().map(|r| -r[c]).collect();
+    let k = model.find_joint(joint).unwrap().number - 1;
+    let (mut soma, mut osim) = (vec![], vec![]);
+    for (t, cfg) in motion.time_s.iter().zip(&motion.frames) {
+        if *t < ot[0] - 1e-9 || *t > ot[ot.len() - 1] + 1e-9 {
+            continue;
+        }
+        let d = cfg.S_JK[k] * nalgebra::Vector3::new(0.0, 0.0, -1.0);
+        soma.push((-d.x).atan2(-d.z).to_degrees());
+        osim.push(interp(&ot, &oy, *t));
+    }
+    let rms = (soma
+        .iter()
+        .zip(&osim)
+        .map(|(a, b)| (a - b).powi(2))
+        .sum::<f64>()
+        / soma.len() as f64)
+        .sqrt();
+    (correlation(&soma, &osim), rms)
+}
+
+#[test]
+fn scaled_subject_with_placed_markers_follows_opensim_closer() {
+    let base = load_builtin("huston-male-50").unwrap();
+    let set = load_marker_set(&base, "gait2392").unwrap();
+    let stat = trc("subject01_static.trc");
+    let window = (Some(1.0), Some(2.0));
+    let s = scale_from_static(&base, &set, &stat, 72.6, window, "subject01").unwrap();
+    let on_subject = load_marker_set(&s.model, "gait2392").unwrap();
+    let opts = IkOptions {
+        start_s: window.0,
+        end_s: window.1,
+        ..IkOptions::default()
+    };
+    let (placed, _) = soma::ik::place_markers(&s.model, &on_subject, &stat, &opts).unwrap();
+    let r = solve(
+        &s.model,
+        &placed,
+        &trc("subject01_walk1.trc"),
+        &IkOptions::default(),
+    )
+    .unwrap();
+    let rms: Vec<f64> = r.frames.iter().map(|f| f.error.unwrap().rms_m).collect();
+    let mean = rms.iter().sum::<f64>() / rms.len() as f64;
+    let max = rms.iter().fold(0.0_f64, |m, v| m.max(*v));
+    // Measured: RMS per frame mean 2.20 cm, max 2.41 cm (the acromia worst: 8.6 and 6.2 cm,
+    // the static trial's arms are raised); knees r = 0.995 / 0.996, RMS 2.4° / 4.3°.
+    assert!(
+        mean < 0.025 && max < 0.027,
+        "RMS mean {mean} m, max {max} m"
+    );
+    let (cr, rr) = knee_against_opensim(&s.model, &r.motion, "right_knee", "knee_angle_r");
+    let (cl, rl) = knee_against_opensim(&s.model, &r.motion, "left_knee", "knee_angle_l");
+    assert!(cr > 0.99 && rr < 3.5, "right: r = {cr}, RMS {rr}°");
+    assert!(cl > 0.99 && rl < 5.5, "left: r = {cl}, RMS {rl}°");
+}

@@ -24,9 +24,11 @@ pub mod initial;
 pub mod jacobian;
 pub mod levenberg_marquardt;
 pub mod marker_set;
+pub mod placement;
 mod workspace;
 
 pub use marker_set::{characteristic_length, MarkerDef, MarkerSet};
+pub use placement::place_markers;
 
 use crate::kinematics::Configuration;
 use crate::markers::{LabAxes, Markers};

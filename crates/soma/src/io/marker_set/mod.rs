@@ -25,9 +25,11 @@
 mod build;
 mod builtin;
 mod weights;
+mod write;
 
 pub use builtin::{builtin_marker_set, BuiltinMarkerSet, BUILTIN_MARKER_SETS};
 pub use weights::{apply_weights, load_weights, parse_weights};
+pub use write::marker_set_toml;
 
 use crate::ik::MarkerSet;
 use crate::io::located::{Located, SourceMap, Syntax};
