@@ -82,6 +82,8 @@ fn generate_static_reports_the_factors() {
             "2",
             "-o",
             "subject.toml",
+            "--placed-markers",
+            "placed.toml",
         ],
     );
     assert!(out.starts_with("exit: 0"), "{out}");
@@ -89,6 +91,26 @@ fn generate_static_reports_the_factors() {
     assert!(out.contains("pelvis  1.0706"), "{out}");
     let m = soma_in(&d, &["show", "subject.toml"]);
     assert!(m.starts_with("exit: 0"), "{m}");
+    assert!(out.contains("wrote placed.toml"), "{out}");
+    let ik = soma_in(
+        &d,
+        &[
+            "ik",
+            "walk.trc",
+            "--model",
+            "subject.toml",
+            "--marker-set",
+            "placed.toml",
+            "--end",
+            "0.2",
+            "-o",
+            "w.mot",
+        ],
+    );
+    assert!(
+        ik.starts_with("exit: 0") && ik.contains("frames fitted: 13"),
+        "{ik}"
+    );
     let bad = soma_in(
         &d,
         &["generate", "--static", "static.trc", "--mass", "72.6"],
