@@ -184,6 +184,7 @@ pub fn load_motion(
         mapping,
         scale,
         bvh_axes,
+        ..ImportOptions::default()
     };
     let m = model.clone();
     let motion = py

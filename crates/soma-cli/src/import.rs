@@ -11,9 +11,10 @@ use soma::inverse_motion::{
 use soma::io::import::load_c3d;
 use soma::io::import::load_trc;
 use soma::io::import::BvhAxes;
-use soma::io::import::{load_motion, ImportOptions, MotionFormat};
+use soma::io::import::{clinical_sequences, motion_angles};
+use soma::io::import::{load_motion, load_motion_report, ImportOptions, MotionFormat};
 use soma::io::scenario::load_scenario;
-use soma::model::{coordinate_names, mot_names, to_opensim, Model};
+use soma::model::Model;
 use soma::motion::Motion;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -35,9 +36,10 @@ pub struct MotionArgs {
     /// The motion file's format.
     #[arg(long = "motion-format", value_enum, default_value_t = MotionFormatArg::Auto)]
     pub motion_format: MotionFormatArg,
-    /// A mapping file (TOML; docs/motion-import.md): a .mot coordinate mapping or a BVH
-    /// skeleton mapping [default: soma's own columns or OpenSim's full-body names; the CMU BVH
-    /// skeleton].
+    /// A mapping (docs/motion-import.md): a built-in name (opensim-full-body; the BVH
+    /// skeletons cmu-bvh, cmu-3dsmax-bvh, mixamo-bvh, poser-bvh, humanik-bvh) or a TOML file,
+    /// a .mot coordinate mapping or a BVH skeleton mapping [default: soma's own columns or
+    /// OpenSim's full-body names; the CMU BVH skeleton].
     #[arg(long)]
     pub mapping: Option<String>,
     /// BVH: metres per file length unit (0.01 for cm, 0.0254 for inches).
@@ -49,6 +51,23 @@ pub struct MotionArgs {
     /// BVH: the file's forward axis (the way the skeleton faces in its rest pose).
     #[arg(long = "bvh-forward", default_value = "z", allow_hyphen_values = true)]
     pub bvh_forward: String,
+    /// Keep the samples from this time on (s, on the file's time base).
+    #[arg(long, allow_hyphen_values = true)]
+    pub start: Option<f64>,
+    /// Keep the samples up to this time (s, on the file's time base).
+    #[arg(long, allow_hyphen_values = true)]
+    pub end: Option<f64>,
+    /// BVH: drop the rest-pose (T-pose) frames the file begins with (a warning says how many).
+    #[arg(long = "drop-tpose")]
+    pub drop_tpose: bool,
+    /// BVH: strip this prefix from the joint names (e.g. `mixamorig:`), so that a mapping
+    /// written without it matches.
+    #[arg(long = "bvh-prefix")]
+    pub bvh_prefix: Option<String>,
+    /// BVH: leave the root's OFFSET out of its position (a file whose root OFFSET repeats the
+    /// height its position channels give).
+    #[arg(long = "bvh-ignore-root-offset")]
+    pub bvh_ignore_root_offset: bool,
 }
 
 impl MotionArgs {
@@ -65,6 +84,24 @@ impl MotionArgs {
                 self.scale
             )));
         }
+        for (flag, v) in [("--start", self.start), ("--end", self.end)] {
+            if v.is_some_and(|t| !t.is_finite()) {
+                return Err(CliError(format!(
+                    "{flag} {}: must be a finite number of seconds",
+                    v.unwrap_or_default()
+                )));
+            }
+        }
+        if let (Some(a), Some(b)) = (self.start, self.end) {
+            if a >= b {
+                return Err(CliError(format!(
+                    "--start {a} --end {b}: the start must be before the end"
+                )));
+            }
+        }
+        if self.bvh_prefix.as_deref() == Some("") {
+            return Err(CliError("--bvh-prefix: give a non-empty prefix".into()));
+        }
         Ok(ImportOptions {
             format: match self.motion_format {
                 MotionFormatArg::Auto => None,
@@ -74,8 +111,31 @@ impl MotionArgs {
             mapping: self.mapping.as_ref().map(Into::into),
             scale: self.scale,
             bvh_axes,
+            start_s: self.start,
+            end_s: self.end,
+            drop_tpose: self.drop_tpose,
+            bvh_prefix: self.bvh_prefix.clone(),
+            bvh_ignore_root_offset: self.bvh_ignore_root_offset,
         })
     }
+}
+
+/// Load the motion `file` for `model` as `args` say (formats, mapping, window, BVH options),
+/// printing the library's warnings on standard error as `warning: FILE: ...`.
+pub(crate) fn load_motion_warned(
+    model: &Model,
+    file: &str,
+    args: &MotionArgs,
+) -> Result<Motion, CliError> {
+    let r = load_motion_report(model, Path::new(file), &args.options()?)?;
+    for w in &r.warnings {
+        eprintln!(
+            "warning: {}: {}",
+            crate::printable(file),
+            crate::printable(w)
+        );
+    }
+    Ok(r.motion)
 }
 
 /// `soma inverse MODEL --motion FILE`: filtering, differentiation and RNEA at every sample;
@@ -271,32 +331,12 @@ impl MotionSummary<'_> {
     }
 }
 
-/// The soma `.mot` of a motion: the columns `soma simulate` writes (root_tx.. in OpenSim
-/// axes, m; `<joint>_alpha/_beta/_gamma`, deg), readable by `soma import` and OpenSim.
-fn soma_mot(model: &Model, m: &Motion) -> Result<String, CliError> {
-    let mut s = format!(
-        "{}\nversion=1\nnRows={}\nnColumns={}\ninDegrees=yes\nConverted by soma import from {}; columns as soma simulate's trajectory.mot (docs/motion-import.md).\nendheader\ntime",
-        m.source.split_whitespace().next().unwrap_or("motion"),
-        m.time_s.len(),
-        3 * model.len() + 4,
-        m.source
-    );
-    for c in mot_names(&coordinate_names(model)) {
-        let _ = write!(s, "\t{c}");
-    }
-    s.push('\n');
-    for (t, c) in m.time_s.iter().zip(&m.frames) {
-        let q = c
-            .coordinates()
-            .map_err(|e| CliError(format!("{}: at t = {t} s: {e}", m.source)))?;
-        let r = to_opensim(nalgebra::Vector3::new(q[0], q[1], q[2]));
-        let _ = write!(s, "{t:.9}\t{:.9e}\t{:.9e}\t{:.9e}", r.x, r.y, r.z);
-        for v in &q[3..] {
-            let _ = write!(s, "\t{:.9e}", v.to_degrees());
-        }
-        s.push('\n');
-    }
-    Ok(s)
+/// The soma `.mot` of a motion (`soma::io::import::soma_mot`): the columns `soma simulate`
+/// writes (root_tx.. in OpenSim axes, m; `<joint>_alpha/_beta/_gamma`, deg, about X, Y, Z in
+/// each joint's clinical sequence, recorded in the header), readable by `soma import` and
+/// OpenSim.
+pub(crate) fn soma_mot(model: &Model, m: &Motion) -> Result<String, CliError> {
+    Ok(soma::io::import::soma_mot(model, m)?)
 }
 
 /// A label from a file as shown in a summary: control characters (tab, newline, escape)
@@ -375,7 +415,7 @@ pub fn import(
         }
         return Ok(s);
     }
-    let m = load_motion(model, path, &args.options()?)?;
+    let m = load_motion_warned(model, file, args)?;
     m.validate(model)
         .map_err(|e| CliError(format!("{file}: {e}")))?;
     let n = m.time_s.len();
@@ -397,18 +437,11 @@ pub fn import(
     );
     let _ = writeln!(
         s,
-        "range of each joint's Bryant angles over the motion (deg):"
+        "range of each joint's angles (sequence) over the motion (deg; about X, Y, Z, in the joint's sequence, unwrapped):"
     );
-    let qs: Vec<Vec<f64>> = m
-        .frames
-        .iter()
-        .zip(&m.time_s)
-        .map(|(c, t)| {
-            c.coordinates()
-                .map_err(|e| CliError(format!("{file}: at t = {t} s: {e}")))
-        })
-        .collect::<Result<_, _>>()?;
-    for b in model.bodies() {
+    let sequences = clinical_sequences(model);
+    let qs = motion_angles(model, &m, &sequences)?;
+    for (b, seq) in model.bodies().iter().zip(&sequences) {
         let mut parts = Vec::new();
         for (a, name) in ["alpha", "beta", "gamma"].iter().enumerate() {
             let col = 3 * b.number + a;
@@ -421,7 +454,8 @@ pub fn import(
             let deg = |v: f64| if v.abs() < 5e-9 { 0.0 } else { v.to_degrees() };
             parts.push(format!("{name} {:>8.2} ..{:>8.2}", deg(lo), deg(hi)));
         }
-        let _ = writeln!(s, "  {:<16} {}", b.joint, parts.join("  "));
+        let label = format!("{} ({})", b.joint, seq.to_string().to_ascii_lowercase());
+        let _ = writeln!(s, "  {label:<22} {}", parts.join("  "));
     }
     if let Some(o) = output {
         if !o.to_ascii_lowercase().ends_with(".mot") {

@@ -60,7 +60,7 @@ fn motion(args: &ViewArgs) -> Result<(Model, Motion), CliError> {
             ));
         }
         let m = crate::resolve_model(args.model.as_deref().unwrap_or(DEFAULT_MODEL))?;
-        let motion = soma::io::import::load_motion(&m, Path::new(file), &how.options()?)?;
+        let motion = crate::import::load_motion_warned(&m, file, how)?;
         return Ok((m, motion));
     }
     match (&args.pose, &args.result) {

@@ -80,6 +80,10 @@ pub struct Bvh {
     pub frame_time: f64,
     /// One row of channel values per frame.
     pub frames: Vec<Vec<f64>>,
+    /// The file's index (0-based) of `frames[0]`: 0 as read, more once leading frames are
+    /// dropped (`drop_leading_frames`), so that frame i is at t = (first_index + i) · Frame
+    /// Time on the file's time base.
+    pub first_index: usize,
     /// The 1-based line of each frame.
     pub frame_lines: Vec<usize>,
 }
@@ -596,6 +600,7 @@ pub fn parse_bvh(text: &str, file: &str) -> Result<Bvh, ImportError> {
         joints,
         frame_time: header.frame_time,
         frames,
+        first_index: 0,
         frame_lines,
     })
 }

@@ -21,13 +21,14 @@
 //! `_beta`, `_gamma`, as `soma simulate` writes `trajectory.mot`), and OpenSim's full-body
 //! coordinate names (`data/mappings/opensim-full-body.toml`).
 
+use super::soma_mot::{parse_sequences, SEQUENCE_KEY};
 use super::storage::Storage;
 use super::ImportError;
 use crate::io::located::line_of;
 use crate::kinematics::Configuration;
 use crate::model::{coordinate_names, from_opensim, mot_names, Model};
 use crate::motion::Motion;
-use crate::rotation::Axis;
+use crate::rotation::{Axis, Sequence};
 use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
 use toml::Spanned;
@@ -224,16 +225,19 @@ impl CoordinateMapping {
         })
     }
 
-    /// soma's own columns for `model`, as `soma simulate` writes them in `trajectory.mot`:
-    /// `root_tx root_ty root_tz` in OpenSim's axes (soma's (x, y, z) = (tx, −tz, ty)), then
-    /// `<joint>_alpha`, `_beta`, `_gamma` (Bryant angles, S_JK = Rx(α) Ry(β) Rz(γ)).
+    /// soma's own columns for `model`, as `soma simulate` wrote them in `trajectory.mot` before
+    /// the angle sequences: `root_tx root_ty root_tz` in OpenSim's axes (soma's (x, y, z) =
+    /// (tx, −tz, ty)), then `<joint>_alpha`, `_beta`, `_gamma` (Bryant angles, S_JK = Rx(α)
+    /// Ry(β) Rz(γ)) at every joint: [`CoordinateMapping::soma_in`] with `XYZ` everywhere.
     pub fn soma(model: &Model) -> CoordinateMapping {
-        let ax = |s| {
-            SignedAxis::parse(s).unwrap_or(SignedAxis {
-                axis: Axis::X,
-                sign: 1.0,
-            })
-        };
+        CoordinateMapping::soma_in(model, &vec![Sequence::XYZ; model.len()])
+    }
+
+    /// soma's own columns for `model` with each body's angles taken in its sequence (by body
+    /// index; missing ones `XYZ`): `<joint>_alpha`, `_beta`, `_gamma` are the angles about X,
+    /// Y and Z, composed body-fixed in the order of the sequence (`YXZ`: S_JK = Ry(β) Rx(α)
+    /// Rz(γ); soma_mot.rs).
+    pub fn soma_in(model: &Model, sequences: &[Sequence]) -> CoordinateMapping {
         let columns = mot_names(&coordinate_names(model));
         let layout = model.layout();
         // soma's axis i is OpenSim's column j with the sign that `from_opensim` gives it.
@@ -243,27 +247,40 @@ impl CoordinateMapping {
                 (s != 0.0).then(|| (columns[j].clone(), s))
             })
         });
+        let mixed = sequences.iter().any(|s| *s != Sequence::XYZ);
         CoordinateMapping {
-            source: "default: soma's own coordinates".into(),
-            description: "soma's Bryant angles per joint and the root position".into(),
+            source: if mixed {
+                "default: soma's own coordinates, angles in the file's sequences".into()
+            } else {
+                "default: soma's own coordinates".into()
+            },
+            description: "soma's angles per joint and the root position".into(),
             in_degrees: None,
             root,
             root_line: None,
             joints: model
                 .bodies()
                 .iter()
-                .map(|b| JointMap {
-                    joint: b.joint.clone(),
-                    optional: false,
-                    rotations: columns[layout.joint(b.number)]
-                        .iter()
-                        .zip(["x", "y", "z"])
-                        .map(|(c, x)| RotationStep {
-                            column: c.clone(),
-                            axis: ax(x),
-                        })
-                        .collect(),
-                    line: None,
+                .enumerate()
+                .map(|(i, b)| {
+                    let cols = &columns[layout.joint(b.number)];
+                    let seq = sequences.get(i).copied().unwrap_or(Sequence::XYZ);
+                    JointMap {
+                        joint: b.joint.clone(),
+                        optional: false,
+                        rotations: seq
+                            .axes()
+                            .iter()
+                            .map(|a| RotationStep {
+                                column: cols[a.index()].clone(),
+                                axis: SignedAxis {
+                                    axis: *a,
+                                    sign: 1.0,
+                                },
+                            })
+                            .collect(),
+                        line: None,
+                    }
                 })
                 .collect(),
         }
@@ -294,7 +311,13 @@ impl CoordinateMapping {
     pub fn default_for(model: &Model, table: &Storage) -> Result<CoordinateMapping, ImportError> {
         let first = model.bodies().first().map(|b| format!("{}_alpha", b.joint));
         if table.column("root_tx").is_some() && first.is_some_and(|c| table.column(&c).is_some()) {
-            return Ok(CoordinateMapping::soma(model));
+            return match table.metadata.iter().find(|(k, _)| k == SEQUENCE_KEY) {
+                Some((_, v)) => Ok(CoordinateMapping::soma_in(
+                    model,
+                    &parse_sequences(model, v, &table.file)?,
+                )),
+                None => Ok(CoordinateMapping::soma(model)),
+            };
         }
         if table.column("pelvis_tilt").is_some() {
             return Ok(CoordinateMapping::opensim_full_body());
@@ -339,30 +362,44 @@ impl CoordinateMapping {
             .collect()
     }
 
-    /// The motion of `model` that the rows of `table` describe under this mapping.
+    /// The motion of `model` that the rows of `table` describe under this mapping (the
+    /// warnings of [`CoordinateMapping::apply_with_warnings`] dropped).
     pub fn apply(&self, model: &Model, table: &Storage) -> Result<Motion, ImportError> {
+        self.apply_with_warnings(model, table).map(|(m, _)| m)
+    }
+
+    /// The motion of `model` that the rows of `table` describe under this mapping, and what
+    /// was assumed: a column the mapping names but the file lacks (a planar model's
+    /// `pelvis_list`, a tutorial file's `pelvis_tx`) is taken as 0 (m or deg), named in one
+    /// warning; an `optional` joint none of whose columns is there stays in the reference
+    /// posture without one. A mapping none of whose columns is in the file is an error.
+    pub fn apply_with_warnings(
+        &self,
+        model: &Model,
+        table: &Storage,
+    ) -> Result<(Motion, Vec<String>), ImportError> {
         let file = table.file.as_str();
         let here = |line: Option<usize>, msg: String| match line {
             Some(l) => ImportError::at(&self.source, l, msg),
             None => ImportError::at(file, table.labels_line, msg),
         };
-        let missing = |c: &str| {
-            format!(
-                "column `{c}` is not in the file (its labels are on line {})",
-                table.labels_line
-            )
-        };
+        // The columns named but absent, with what they were for; and whether any was found.
+        let mut absent: Vec<String> = Vec::new();
+        let mut found_any = false;
         let mut root = [None; 3];
         for (i, r) in self.root.iter().enumerate() {
             if let Some((c, s)) = r {
-                let j = table
-                    .column(c)
-                    .ok_or_else(|| here(self.root_line, format!("root: {}", missing(c))))?;
-                root[i] = Some((j, *s));
+                match table.column(c) {
+                    Some(j) => {
+                        root[i] = Some((j, *s));
+                        found_any = true;
+                    }
+                    None => absent.push(format!("{c} (root {}, m)", ["x", "y", "z"][i])),
+                }
             }
         }
-        // (body index, [(column, axis)])
-        let mut joints: Vec<(usize, Vec<(usize, SignedAxis)>)> = Vec::new();
+        // (body index, [(column or none: 0, axis)])
+        let mut joints: Vec<(usize, Vec<(Option<usize>, SignedAxis)>)> = Vec::new();
         for jm in &self.joints {
             let body = model.find_joint(&jm.joint).ok_or_else(|| {
                 let names: Vec<&str> = model.bodies().iter().map(|b| b.joint.as_str()).collect();
@@ -390,17 +427,32 @@ impl CoordinateMapping {
             if jm.optional && found.iter().all(Option::is_none) {
                 continue;
             }
-            let mut steps = Vec::new();
             for (r, f) in jm.rotations.iter().zip(&found) {
-                let j = f.ok_or_else(|| {
-                    here(
-                        jm.line,
-                        format!("joint {}: {}", jm.joint, missing(&r.column)),
-                    )
-                })?;
-                steps.push((j, r.axis));
+                if f.is_none() {
+                    absent.push(format!("{} ({}, deg)", r.column, jm.joint));
+                }
             }
-            joints.push((body.number - 1, steps));
+            found_any |= found.iter().any(Option::is_some);
+            let steps = jm.rotations.iter().zip(&found).map(|(r, f)| (*f, r.axis));
+            joints.push((body.number - 1, steps.collect()));
+        }
+        if !found_any {
+            return Err(here(
+                self.root_line.or(self.joints.first().and_then(|j| j.line)),
+                format!(
+                    "none of the mapping's columns is in the file (its labels are on line {}; missing: {})",
+                    table.labels_line,
+                    absent.join(", ")
+                ),
+            ));
+        }
+        let mut warnings = table.warnings.clone();
+        if !absent.is_empty() {
+            warnings.push(format!(
+                "{} column(s) of the mapping not in the file, taken as 0: {}",
+                absent.len(),
+                absent.join(", ")
+            ));
         }
         let degrees = self.in_degrees.or(table.in_degrees).unwrap_or(true);
         let to_rad = if degrees {
@@ -419,28 +471,33 @@ impl CoordinateMapping {
                     c.p_OO1_0[i] = s * row[*j] + 0.0; // no -0
                 }
             }
-            if root.iter().all(Option::is_none) {
+            if self.root.iter().all(Option::is_none) {
                 c.p_OO1_0 = Configuration::reference(model).p_OO1_0;
             }
             for (b, steps) in &joints {
                 let mut s = Matrix3::identity();
                 for (j, axis) in steps {
-                    s *= axis.rotation_matrix(row[*j] * to_rad);
+                    if let Some(j) = j {
+                        s *= axis.rotation_matrix(row[*j] * to_rad);
+                    }
                 }
                 c.S_JK[*b] = s;
             }
             frames.push(c);
         }
-        Ok(Motion {
-            source: format!(
-                "{} ({})",
-                table.name.clone().unwrap_or_default(),
-                self.source
-            )
-            .trim()
-            .to_string(),
-            time_s: table.times(),
-            frames,
-        })
+        Ok((
+            Motion {
+                source: format!(
+                    "{} ({})",
+                    table.name.clone().unwrap_or_default(),
+                    self.source
+                )
+                .trim()
+                .to_string(),
+                time_s: table.times(),
+                frames,
+            },
+            warnings,
+        ))
     }
 }

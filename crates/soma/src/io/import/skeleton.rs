@@ -7,7 +7,8 @@
 //! joint = "left_shoulder"   # a soma joint: the body below it (upper left arm) is mapped
 //! bvh = "LeftArm"           # the BVH joint whose global orientation it follows
 //! toward = "LeftForeArm"    # optional: align the body's axis with the rest-pose bone to this
-//!                           # BVH joint ("end": the End Site)
+//!                           # BVH joint ("end": the End Site; "next": the first child
+//!                           # joint, or the End Site if there is none)
 //! align = "lower"           # optional instead of toward: the lower body's rest correction
 //! ```
 //!
@@ -47,6 +48,10 @@ pub enum Align {
     /// The smallest rotation from the body's reference axis onto the bone to this BVH joint
     /// (`None`: to the End Site).
     Toward(Option<String>),
+    /// As [`Align::Toward`] the joint's first child in the file, or its End Site if it has
+    /// none (`toward = "next"`: a foot that ends in a toe joint in one file, an End Site in
+    /// another).
+    Next,
     /// The lower body's C_j.
     Lower,
 }
@@ -141,6 +146,7 @@ impl SkeletonMapping {
                     ))
                 }
                 (Some(t), None) if t == "end" => Align::Toward(None),
+                (Some(t), None) if t == "next" => Align::Next,
                 (Some(t), None) => Align::Toward(Some(t.clone())),
                 (None, Some("lower")) => Align::Lower,
                 (None, Some("none")) | (None, None) => Align::None,
@@ -181,7 +187,8 @@ impl SkeletonMapping {
     }
 
     /// The motion of `model` that `bvh` describes, lengths times `scale` (m per file unit),
-    /// the file's axes `axes`.
+    /// the file's axes `axes` (the warnings of [`SkeletonMapping::apply_with_warnings`]
+    /// dropped).
     pub fn apply(
         &self,
         model: &Model,
@@ -189,6 +196,26 @@ impl SkeletonMapping {
         scale: f64,
         axes: BvhAxes,
     ) -> Result<Motion, ImportError> {
+        let o = BvhOptions {
+            scale,
+            axes,
+            ignore_root_offset: false,
+        };
+        self.apply_with_warnings(model, bvh, &o).map(|(m, _)| m)
+    }
+
+    /// The motion of `model` that `bvh` describes under `options`, and what was assumed: a
+    /// body aligned with its parent bone because its own has zero length (an End Site at
+    /// OFFSET 0 0 0), a rest pose whose height is not a person's (a length unit other than
+    /// the scale says: [`Bvh::stature_hint`]). Frame i is at t = (`bvh.first_index` + i) ·
+    /// Frame Time.
+    pub fn apply_with_warnings(
+        &self,
+        model: &Model,
+        bvh: &Bvh,
+        options: &BvhOptions,
+    ) -> Result<(Motion, Vec<String>), ImportError> {
+        let scale = options.scale;
         if !(scale.is_finite() && scale > 0.0) {
             return Err(ImportError::file(
                 &bvh.file,
@@ -199,24 +226,44 @@ impl SkeletonMapping {
             mapping: self,
             model,
             bvh,
-            a: axes.to_soma(),
+            a: options.axes.to_soma(),
         };
         let (mut map, order) = run.map_segments()?;
-        run.align_segments(&mut map, &order)?;
+        let mut warnings = run.align_segments(&mut map, &order)?;
         let root = map[0].ok_or_else(|| {
             run.here(
                 None,
                 "no BVH joint is mapped to soma's body 1 (the pelvis joint): the root".to_string(),
             )
         })?;
-        Ok(Motion {
+        warnings.extend(bvh.stature_hint(options.axes, scale));
+        // The ROOT's OFFSET is added to every joint's position: without it, the positions are
+        // the channels' alone (a file whose OFFSET repeats the height the channels give).
+        let lift = match (options.ignore_root_offset, bvh.joints.first()) {
+            (true, Some(r)) => r.offset,
+            _ => Vector3::zeros(),
+        };
+        let motion = Motion {
             source: format!("{} (BVH; {})", bvh.file, self.source),
             time_s: (0..bvh.frames.len())
-                .map(|i| i as f64 * bvh.frame_time)
+                .map(|i| (bvh.first_index + i) as f64 * bvh.frame_time)
                 .collect(),
-            frames: run.configurations(&map, root, scale),
-        })
+            frames: run.configurations(&map, root, scale, lift),
+        };
+        Ok((motion, warnings))
     }
+}
+
+/// How a BVH file's numbers become soma's: the length unit, the axes, the root's OFFSET.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BvhOptions {
+    /// Metres per file length unit (0.01 for cm, 0.0254 for inches).
+    pub scale: f64,
+    /// The file's up and forward axes.
+    pub axes: BvhAxes,
+    /// Leave the ROOT's OFFSET out of the positions (a file whose root OFFSET repeats the
+    /// height its position channels already give floats that high above the floor).
+    pub ignore_root_offset: bool,
 }
 
 /// Body index (0-based) -> (the BVH joint mapped to it, its rest-pose correction C_k).
@@ -280,10 +327,15 @@ impl Applying<'_> {
                 self.here(
                     s.line,
                     format!(
-                        "segment {}: the BVH skeleton has no joint `{}` (its joints: {}); give a mapping file (--mapping)",
+                        "segment {}: the BVH skeleton has no joint `{}` (its joints: {}); {}",
                         s.joint,
                         s.bvh,
-                        self.joint_names()
+                        self.joint_names(),
+                        match bvh.joints.first().and_then(|r| r.name.split_once(':')) {
+                            Some((p, _)) =>
+                                format!("its names have a prefix: try --bvh-prefix {p}:"),
+                            None => "give a mapping (--mapping NAME|FILE)".to_string(),
+                        }
                     ),
                 )
             })?;
@@ -298,13 +350,14 @@ impl Applying<'_> {
     }
 
     /// Each mapped body's C_k, in `order` (lower bodies first, so that [`Align::Lower`] finds
-    /// its lower body's).
+    /// its lower body's); the warnings of the bodies aligned with a parent bone instead.
     fn align_segments(
         &self,
         map: &mut BodyMap,
         order: &[(usize, &SegmentMap)],
-    ) -> Result<(), ImportError> {
+    ) -> Result<Vec<String>, ImportError> {
         let rest = self.rest_positions();
+        let mut warnings = Vec::new();
         for (b, s) in order {
             let (j, _) = map[*b].unwrap_or((0, Matrix3::identity()));
             let c = match &s.align {
@@ -316,15 +369,31 @@ impl Applying<'_> {
                         None => Matrix3::identity(),
                     }
                 }
-                Align::Toward(t) => self.toward(*b, s, j, t.as_deref(), &rest)?,
+                Align::Toward(_) | Align::Next => {
+                    let child = match &s.align {
+                        Align::Toward(t) => t.clone(),
+                        _ => self
+                            .bvh
+                            .joints
+                            .iter()
+                            .find(|c| c.parent == Some(j))
+                            .map(|c| c.name.clone()),
+                    };
+                    let (c, w) = self.toward(*b, s, j, child.as_deref(), &rest)?;
+                    warnings.extend(w);
+                    c
+                }
             };
             map[*b] = Some((j, c));
         }
-        Ok(())
+        Ok(warnings)
     }
 
     /// C_k of body `b` (0-based) for [`Align::Toward`]: the smallest rotation from its
     /// reference axis onto the bone from BVH joint `j` to joint `t` (`None`: its End Site).
+    /// A bone of zero length (an End Site at OFFSET 0 0 0) is replaced by the bone from the
+    /// nearest joint above `j` that is elsewhere (the body continues its parent bone), with a
+    /// warning saying so.
     fn toward(
         &self,
         b: usize,
@@ -332,7 +401,7 @@ impl Applying<'_> {
         j: usize,
         t: Option<&str>,
         rest: &[Vector3<f64>],
-    ) -> Result<Matrix3<f64>, ImportError> {
+    ) -> Result<(Matrix3<f64>, Option<String>), ImportError> {
         let bvh = self.bvh;
         let bone = match t {
             None => bvh.joints[j].end_site.ok_or_else(|| {
@@ -359,29 +428,47 @@ impl Applying<'_> {
                 rest[c] - rest[j]
             }
         };
-        let b_soma = self.a * bone;
+        let mut b_soma = self.a * bone;
+        let mut warning = None;
         if b_soma.norm() == 0.0 {
-            return Err(self.here(
-                s.line,
-                format!(
-                    "segment {}: the bone from {} has zero length",
-                    s.joint, s.bvh
-                ),
+            let mut k = bvh.joints[j].parent;
+            while let Some(p) = k.filter(|&p| rest[j] == rest[p]) {
+                k = bvh.joints[p].parent;
+            }
+            let p = k.ok_or_else(|| {
+                self.here(
+                    s.line,
+                    format!(
+                        "segment {}: the bone from {} has zero length, and so has every bone above it",
+                        s.joint, s.bvh
+                    ),
+                )
+            })?;
+            b_soma = self.a * (rest[j] - rest[p]);
+            warning = Some(format!(
+                "segment {}: the bone from BVH joint {} to {} has zero length; the body is aligned with the bone from {} to {} instead",
+                s.joint,
+                s.bvh,
+                t.unwrap_or("its End Site"),
+                bvh.joints[p].name,
+                s.bvh
             ));
         }
-        Ok(smallest_rotation(
-            &reference_axis(self.model, b + 1),
-            &b_soma.normalize(),
+        Ok((
+            smallest_rotation(&reference_axis(self.model, b + 1), &b_soma.normalize()),
+            warning,
         ))
     }
 
     /// One configuration per BVH frame: the root's position (m) from the BVH joint `root`
     /// maps to, each body's orientation from its BVH joint's (or its lower body's if unmapped).
+    /// `lift` (file units) is taken off the root position (the ROOT's OFFSET, if ignored).
     fn configurations(
         &self,
         map: &BodyMap,
         root: (usize, Matrix3<f64>),
         scale: f64,
+        lift: Vector3<f64>,
     ) -> Vec<Configuration> {
         let (model, bvh, a) = (self.model, self.bvh, self.a);
         let mut frames = Vec::with_capacity(bvh.frames.len());
@@ -389,7 +476,7 @@ impl Applying<'_> {
             let g = bvh.globals(f);
             let mut s0: Vec<Matrix3<f64>> = Vec::with_capacity(model.len());
             let mut c = Configuration {
-                p_OO1_0: a * g[root.0].1 * scale,
+                p_OO1_0: a * (g[root.0].1 - lift) * scale,
                 S_JK: Vec::with_capacity(model.len()),
             };
             for (i, b) in model.bodies().iter().enumerate() {

@@ -11,8 +11,10 @@
 //!
 //! Labels and numbers are separated by tabs or spaces. Every fault names the 1-based line:
 //! no `endheader`, no labels, a row with the wrong number of columns, a value that is not a
-//! finite number (NaN is refused), times that do not increase strictly, and a file with fewer
-//! or more rows (or columns) than its header says (a truncated file).
+//! finite number (NaN is refused), times that do not increase strictly, and a file with more
+//! or fewer columns than its header says. A row count (`nRows`, `datarows`) that differs from
+//! the rows read is a warning ([`Storage::warnings`]), not an error: every row has been read
+//! whole (a row cut short is an error at its line), so the rows are the data.
 
 use super::ImportError;
 
@@ -33,6 +35,12 @@ pub struct Storage {
     pub rows: Vec<Vec<f64>>,
     /// The 1-based line of each row.
     pub row_lines: Vec<usize>,
+    /// The header's other `key=value` lines (OpenSim 4 style), in order, trimmed: e.g. soma's
+    /// `soma_angle_sequences=...`.
+    pub metadata: Vec<(String, String)>,
+    /// What the reader noticed but read past (a row count that differs from the header's),
+    /// for the caller to show.
+    pub warnings: Vec<String>,
 }
 
 impl Storage {
@@ -72,6 +80,8 @@ struct Header {
     n_rows: Option<(usize, usize)>,
     /// `nColumns` / `datacolumns`: (count, 1-based line).
     n_cols: Option<(usize, usize)>,
+    /// The other `key=value` lines.
+    metadata: Vec<(String, String)>,
 }
 
 /// The 0-based index of the `endheader` line.
@@ -126,7 +136,10 @@ impl Header {
             "nRows" => self.n_rows = Some((parse_count(file, ln, "nRows", v)?, ln)),
             "nColumns" => self.n_cols = Some((parse_count(file, ln, "nColumns", v)?, ln)),
             "inDegrees" => self.in_degrees = Some(parse_in_degrees(file, ln, v)?),
-            _ => {}
+            "version" => {}
+            other => self
+                .metadata
+                .push((other.to_string(), v.trim().to_string())),
         }
         Ok(())
     }
@@ -314,13 +327,13 @@ fn parse_row(
     Ok(row)
 }
 
-/// At least one row, and as many as the header's `n_rows` says (if it does).
+/// At least one row; a warning (returned) if the header's `n_rows` says another count.
 fn check_row_count(
     rows: usize,
     n_rows: Option<(usize, usize)>,
     last_line: usize,
     file: &str,
-) -> Result<(), ImportError> {
+) -> Result<Option<String>, ImportError> {
     if rows == 0 {
         return Err(ImportError::at(
             file,
@@ -328,19 +341,12 @@ fn check_row_count(
             "no data rows after the column labels (truncated?)",
         ));
     }
-    if let Some((n, ln)) = n_rows {
-        if n != rows {
-            return Err(ImportError::at(
-                file,
-                last_line,
-                format!(
-                    "{rows} data rows, but the header (line {ln}) says {n}{}",
-                    if rows < n { " (truncated file?)" } else { "" }
-                ),
-            ));
-        }
-    }
-    Ok(())
+    Ok(n_rows.filter(|(n, _)| *n != rows).map(|(n, ln)| {
+        format!(
+            "{rows} data rows, every one complete, but the header (line {ln}) says {n}{}: the {rows} rows are read",
+            if rows < n { " (truncated file?)" } else { "" }
+        )
+    }))
 }
 
 /// Parse the text of a `.mot` / `.sto` file named `file` (for messages).
@@ -351,7 +357,9 @@ pub fn parse_storage(text: &str, file: &str) -> Result<Storage, ImportError> {
     let (labels, k) = parse_labels(&lines, end, file, header.n_cols)?;
     let labels_line = k + 1;
     let (rows, row_lines) = parse_rows(&lines, k, &labels, labels_line, file)?;
-    check_row_count(rows.len(), header.n_rows, lines.len().max(1), file)?;
+    let warnings = check_row_count(rows.len(), header.n_rows, lines.len().max(1), file)?
+        .into_iter()
+        .collect();
     Ok(Storage {
         file: file.to_string(),
         name: header.name,
@@ -360,5 +368,7 @@ pub fn parse_storage(text: &str, file: &str) -> Result<Storage, ImportError> {
         labels_line,
         rows,
         row_lines,
+        metadata: header.metadata,
+        warnings,
     })
 }
