@@ -434,3 +434,5 @@ fn bvh_motion(
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_real;

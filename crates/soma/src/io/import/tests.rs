@@ -16,7 +16,7 @@ fn model() -> Model {
 }
 
 /// A deterministic motion: every joint moves on its own sinusoids (up to ~40 degrees).
-fn known_motion(m: &Model, frames: usize) -> Motion {
+pub(super) fn known_motion(m: &Model, frames: usize) -> Motion {
     let mut time_s = Vec::new();
     let mut out = Vec::new();
     for f in 0..frames {
@@ -38,7 +38,7 @@ fn known_motion(m: &Model, frames: usize) -> Motion {
     }
 }
 
-fn max_rotation_difference(a: &Motion, b: &Motion) -> f64 {
+pub(super) fn max_rotation_difference(a: &Motion, b: &Motion) -> f64 {
     let mut worst = 0.0f64;
     for (x, y) in a.frames.iter().zip(&b.frames) {
         for (s, r) in x.S_JK.iter().zip(&y.S_JK) {
@@ -219,7 +219,6 @@ fn storage_faults_name_the_line() {
         ),
         (ok.replace("0.1\t1\t2", "0.1\tx\t2"), 7, "not a number"),
         (ok.replace("0.1\t1\t2", "0\t1\t2"), 7, "increase strictly"),
-        (ok.replace("0.1\t1\t2\n", ""), 6, "says 2 (truncated"),
         (ok.replace("nColumns=3", "nColumns=4"), 5, "says 4 columns"),
         (ok.replace("nRows=2", "nRows=two"), 2, "whole number"),
         (ok.replace("version=1", "inDegrees=maybe"), 1, "yes or no"),
@@ -242,6 +241,26 @@ fn storage_faults_name_the_line() {
         assert_eq!(l, Some(line), "{what}: {msg}");
         assert!(msg.contains(what), "expected `{what}` in `{msg}`");
     }
+    // A row count that differs from the rows read, every row complete: a warning.
+    for (text, what) in [
+        (
+            ok.replace("0.1\t1\t2\n", ""),
+            "1 data rows, every one complete, but the header (line 2) says 2 (truncated file?)",
+        ),
+        (
+            ok.replace("nRows=2", "nRows=5"),
+            "2 data rows, every one complete, but the header (line 2) says 5",
+        ),
+        (
+            ok.replace("nRows=2", "nRows=1"),
+            "says 1: the 2 rows are read",
+        ),
+    ] {
+        let t = parse_storage(&text, "f.mot").unwrap();
+        assert_eq!(t.warnings.len(), 1, "{what}");
+        assert!(t.warnings[0].contains(what), "{}", t.warnings[0]);
+    }
+    assert!(parse_storage(ok, "f.mot").unwrap().warnings.is_empty());
     // Display names the file and the line.
     let e = parse_storage(&ok.replace("0.1\t1\t2", "0.1\t1"), "dir/f.mot").unwrap_err();
     assert!(e.to_string().starts_with("dir/f.mot:7: "), "{e}");
@@ -302,16 +321,12 @@ fn mapping_faults_name_the_line() {
             4,
             "not a joint of model",
         ),
-        (
-            good.replace("column = \"knee\"", "column = \"kne\""),
-            4,
-            "column `kne` is not in the file",
-        ),
         (good.replace("\"-y\"", "\"w\""), 6, "axis `w`"),
         (
-            good.replace("x = \"tilt\"", "x = \"tx\""),
+            good.replace("x = \"tilt\"", "x = \"tx\"")
+                .replace("column = \"knee\"", "column = \"kne\""),
             1,
-            "root: column `tx`",
+            "none of the mapping's columns is in the file (its labels are on line 2; missing: tx (root x, m), kne (right_knee, deg))",
         ),
         (good.replace("rotations", "rotation"), 6, "unknown field"),
         (
@@ -329,6 +344,24 @@ fn mapping_faults_name_the_line() {
             "{what}: {e}"
         );
         assert!(e.message.contains(what), "expected `{what}` in `{e}`");
+    }
+    // A column the file lacks is taken as 0, with a warning naming it.
+    for (text, what) in [
+        (
+            good.replace("column = \"knee\"", "column = \"kne\""),
+            "1 column(s) of the mapping not in the file, taken as 0: kne (right_knee, deg)",
+        ),
+        (
+            good.replace("x = \"tilt\"", "x = \"tx\""),
+            "1 column(s) of the mapping not in the file, taken as 0: tx (root x, m)",
+        ),
+    ] {
+        let (mo, w) = CoordinateMapping::parse(&text, "map.toml")
+            .unwrap()
+            .apply_with_warnings(&m, &table)
+            .unwrap();
+        assert_eq!(w, vec![what.to_string()]);
+        mo.validate(&m).unwrap();
     }
     // Columns neither soma's nor OpenSim's: asks for a mapping, at the labels line.
     let e = CoordinateMapping::default_for(&m, &table).unwrap_err();
@@ -477,7 +510,7 @@ fn to_file(v: &Vector3<f64>) -> Vector3<f64> {
 
 /// Write a BVH (cm, default axes) of a soma motion on the synthetic skeleton; joint j's
 /// rotation channels in order `ORDERS[(j + shift) % 6]`.
-fn synthetic_bvh(m: &Model, motion: &Motion, shift: usize) -> String {
+pub(super) fn synthetic_bvh(m: &Model, motion: &Motion, shift: usize) -> String {
     let sk = synthetic_skeleton(m);
     let a = BvhAxes::default().to_soma();
     let mut s = String::from("HIERARCHY\n");

@@ -11,7 +11,8 @@
 //!
 //! then one row per frame: the frame number, the time (s), and x y z per marker in the file's
 //! units (mm, cm, m or in; converted to metres), all three empty where the marker is missing
-//! (trailing missing markers may be left out). Blank lines are skipped.
+//! (trailing missing markers may be left out; empty fields after the last marker, a trailing
+//! tab, are ignored). Blank lines are skipped.
 //!
 //! Every fault names the 1-based line. Nothing is allocated from a header count: `NumFrames`
 //! is checked against the rows read and `NumMarkers` against the names on line 4.
@@ -253,7 +254,9 @@ fn parse_frames(
             continue;
         }
         let f = fields(raw);
-        if f.len() > width {
+        // Trailing empty fields (a tab at the line end, as OpenSim's example files have) are
+        // not values.
+        if f.len() > width && f[width..].iter().any(|x| !x.trim().is_empty()) {
             return Err(at(
                 ln,
                 format!(
