@@ -437,7 +437,7 @@ pub fn import(
     );
     let _ = writeln!(
         s,
-        "range of each joint's angles (sequence) over the motion (deg; about X, Y, Z, in the joint's sequence, unwrapped):"
+        "range of each joint's angles (sequence) over the motion (deg, about X, Y, Z; unwrapped):"
     );
     let sequences = clinical_sequences(model);
     let qs = motion_angles(model, &m, &sequences)?;

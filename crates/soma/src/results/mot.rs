@@ -8,14 +8,16 @@ use crate::io::atomic::Stream;
 use std::fs::{self, File};
 use std::path::Path;
 
-/// Write the .mot header (now that nRows is known) and the streamed body into
-/// `trajectory.mot.partial`, sync, rename, and remove the body.
+/// Write the .mot header (now that nRows is known; `sequences` the line of the angle
+/// sequences) and the streamed body into `trajectory.mot.partial`, sync, rename, and remove
+/// the body.
 pub(crate) fn assemble_mot(
     dir: &Path,
     body: Stream,
     info: &RunInfo,
     rows: u64,
     columns: usize,
+    sequences: &str,
 ) -> Result<(), OutputError> {
     let body_path = body.close()?;
     let mut out = open(dir, "trajectory.mot")?;
@@ -25,11 +27,13 @@ pub(crate) fn assemble_mot(
         info.scenario.as_str()
     };
     let header = format!(
-        "{name}\nversion=1\nnRows={rows}\nnColumns={columns}\ninDegrees=yes\n\
+        "{name}\nversion=1\nnRows={rows}\nnColumns={columns}\ninDegrees=yes\n{sequences}\
          Coordinates of soma model '{}': root_tx root_ty root_tz is the position of the root \
          (origin of body 1) in m, in OpenSim's axes (X forward, Y up, Z right; from soma's X \
-         forward, Y left, Z up: (x, y, z) -> (x, z, -y)); the other columns are soma's Bryant \
-         angles of each body relative to its lower body, deg.\nendheader\n",
+         forward, Y left, Z up: (x, y, z) -> (x, z, -y)); <joint>_alpha _beta _gamma are the \
+         angles (deg) of each body relative to its lower body about its X, Y, Z axes, taken in \
+         the joint's sequence (soma_angle_sequences: xyz, Huston's Bryant angles as in \
+         trajectory.csv; yxz, flexion first), unwrapped.\nendheader\n",
         info.model
     );
     out.write(header.as_bytes())?;

@@ -11,7 +11,9 @@ use super::mot::assemble_mot;
 use super::stats::energy_row;
 use super::summary::RunInfo;
 use crate::io::atomic::Stream;
+use crate::io::import::{angles_about_axes, clinical_sequences, sequences_value, SEQUENCE_KEY};
 use crate::model::{to_opensim, Model};
+use crate::rotation::{bryant_matrix, Sequence};
 use crate::simulate::Sample;
 use nalgebra::Vector3;
 use std::path::Path;
@@ -30,6 +32,14 @@ pub(crate) struct Rows {
     line: Vec<u8>,
     /// The trajectory's Bryant angles (deg) of the sample, each after a ','.
     angles: Vec<u8>,
+    /// Each body's angle sequence in `trajectory.mot` (the clinical ones: `YXZ` at the
+    /// hips, knees and elbows; io::import::soma_mot).
+    sequences: Vec<Sequence>,
+    /// The header line of the sequences (`soma_angle_sequences=...`).
+    sequences_line: String,
+    /// The previous sample's `trajectory.mot` angles (rad; NaN before the first), which the
+    /// next ones are unwrapped against.
+    mot_previous: Vec<f64>,
     /// Significant digits of the numbers; None: the default formats.
     pub(crate) digits: Option<usize>,
 }
@@ -67,6 +77,12 @@ impl Rows {
             n,
             line: Vec::with_capacity(capacity),
             angles: Vec::with_capacity(16 * n),
+            sequences_line: format!(
+                "{SEQUENCE_KEY}={}\n",
+                sequences_value(model, &clinical_sequences(model))
+            ),
+            sequences: clinical_sequences(model),
+            mot_previous: vec![f64::NAN; n - 3],
             digits: None,
         })
     }
@@ -97,7 +113,14 @@ impl Rows {
         ] {
             s.commit()?;
         }
-        assemble_mot(dir, self.mot_body, info, samples, self.n + 1)
+        assemble_mot(
+            dir,
+            self.mot_body,
+            info,
+            samples,
+            self.n + 1,
+            &self.sequences_line,
+        )
     }
 
     /// Write the sample's row of every streamed file; `e0` is the run's initial total energy.
@@ -130,7 +153,9 @@ impl Rows {
         Ok(self.trajectory.write(line)?)
     }
 
-    /// trajectory.mot: root position mapped to OpenSim's axes (see `to_opensim`).
+    /// trajectory.mot: root position mapped to OpenSim's axes (see `to_opensim`); each body's
+    /// angles about X, Y, Z in its sequence ([`Rows::sequences`]), unwrapped against the
+    /// previous sample's. Allocates nothing.
     fn mot(&mut self, s: &Sample) -> Result<(), OutputError> {
         let d = self.digits;
         let line = &mut self.line;
@@ -139,11 +164,22 @@ impl Rows {
         for v in r.iter() {
             push_num(line, b'\t', *v, d);
         }
-        let start = line.len();
-        line.extend_from_slice(&self.angles);
-        // Numbers have no ',': only the separators change (branch-free: vectorised).
-        for c in &mut line[start..] {
-            *c = if *c == b',' { b'\t' } else { *c };
+        let tau = std::f64::consts::TAU;
+        for (b, seq) in self.sequences.iter().enumerate() {
+            let q = &s.q[3 + 3 * b..6 + 3 * b];
+            let xyz = match seq {
+                Sequence::XYZ => [q[0], q[1], q[2]],
+                _ => angles_about_axes(*seq, &bryant_matrix(q[0], q[1], q[2]))
+                    .unwrap_or([q[0], q[1], q[2]]),
+            };
+            for (a, mut v) in xyz.into_iter().enumerate() {
+                let prev = &mut self.mot_previous[3 * b + a];
+                if prev.is_finite() {
+                    v -= tau * ((v - *prev) / tau).round();
+                }
+                *prev = v;
+                push_num(line, b'\t', v.to_degrees(), d);
+            }
         }
         line.push(b'\n');
         Ok(self.mot_body.write(line)?)
