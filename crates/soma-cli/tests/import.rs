@@ -252,14 +252,14 @@ bad_golden!(
     "import",
     "t.mot"
 );
+// A row count that disagrees with the (complete) rows: a warning.
 bad_golden!(
-    err_mot_fewer_rows_than_header,
+    mot_fewer_rows_than_header_warns,
     "elbow.mot",
     "nRows=61",
     "nRows=62",
     "t.mot",
-    "inverse",
-    "--motion",
+    "import",
     "t.mot"
 );
 bad_golden!(
@@ -308,8 +308,9 @@ bad_golden!(
     "import",
     "t.mot"
 );
+// A coordinate the mapping needs but the file lacks: 0, with a warning naming it.
 bad_golden!(
-    err_mot_missing_opensim_column,
+    mot_missing_opensim_column_warns,
     "gait2392.mot",
     "knee_angle_r",
     "knee_r",
@@ -710,3 +711,238 @@ fn trc_frames_count_overflow_is_an_error() {
 }
 
 golden!(err_inverse_trc_is_markers, "inverse", "--motion", "x.trc");
+
+// ------------------------------------------------------------------------------------------
+// Real files (tests/data), time windows, BVH options, built-in mappings, angles past 90°
+// ------------------------------------------------------------------------------------------
+
+/// A scratch folder with the fixtures and these files of the repository's tests/data.
+fn scratch_with(name: &str, files: &[&str]) -> PathBuf {
+    let d = scratch(name);
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data");
+    for f in files {
+        let p = data.join(f);
+        std::fs::copy(&p, d.join(p.file_name().unwrap())).unwrap();
+    }
+    d
+}
+
+macro_rules! real_golden {
+    ($name:ident, [$($file:expr),*], $($arg:expr),*) => {
+        #[test]
+        fn $name() {
+            let d = scratch_with(stringify!($name), &[$($file),*]);
+            insta::assert_snapshot!(soma_in(&d, &[$($arg),*]));
+        }
+    };
+}
+
+real_golden!(
+    import_gait10dof_planar_window,
+    ["opensim-models/Gait10dof18musc/subject01_walk_IK.mot"],
+    "import",
+    "subject01_walk_IK.mot",
+    "--start",
+    "0.4",
+    "--end",
+    "1.0"
+);
+real_golden!(
+    import_tutorial_normal_mot,
+    ["opensim-models/Intro_to_Musculoskeletal_Modeling/normal.mot"],
+    "import",
+    "normal.mot"
+);
+real_golden!(
+    import_opensim_walk_trc,
+    ["opensim-models/Gait2392_Simbody/subject01_walk1.trc"],
+    "import",
+    "subject01_walk1.trc"
+);
+real_golden!(
+    import_mixamo_bvh_prefix,
+    ["bvh/mixamo-freebvh-cut.bvh"],
+    "import",
+    "mixamo-freebvh-cut.bvh",
+    "--mapping",
+    "mixamo-bvh",
+    "--bvh-prefix",
+    "mixamorig:",
+    "--scale",
+    "0.01"
+);
+real_golden!(
+    import_cmu_bvh_drop_tpose,
+    ["bvh/cmu-12_01-walk-cut.bvh"],
+    "import",
+    "cmu-12_01-walk-cut.bvh",
+    "--scale",
+    "0.056444",
+    "--drop-tpose"
+);
+real_golden!(
+    import_cmu_bvh_unit_hint,
+    ["bvh/cmu-12_01-walk-cut.bvh"],
+    "import",
+    "cmu-12_01-walk-cut.bvh"
+);
+real_golden!(
+    import_humanik_bvh_root_offset,
+    ["bvh/humanik-walk01-cut.bvh"],
+    "import",
+    "humanik-walk01-cut.bvh",
+    "--mapping",
+    "humanik-bvh",
+    "--scale",
+    "0.01",
+    "--bvh-ignore-root-offset"
+);
+real_golden!(
+    import_3dsmax_bvh,
+    ["bvh/cmu-3dsmax-mocapbank-cut.bvh"],
+    "import",
+    "cmu-3dsmax-mocapbank-cut.bvh",
+    "--mapping",
+    "cmu-3dsmax-bvh",
+    "--scale",
+    "0.01"
+);
+golden!(
+    inverse_motion_elbow_window,
+    "inverse",
+    "--motion",
+    "elbow.mot",
+    "--start",
+    "0.1",
+    "--end",
+    "0.5"
+);
+// Bad inputs of the new paths: a window after the end, a start after the end, a prefix that
+// matches nothing, a mapping name that does not exist.
+golden!(err_window_empty, "import", "elbow.mot", "--start", "5");
+golden!(
+    err_window_start_after_end,
+    "inverse",
+    "--motion",
+    "elbow.mot",
+    "--start",
+    "0.5",
+    "--end",
+    "0.1"
+);
+golden!(
+    err_bvh_prefix_matches_nothing,
+    "import",
+    "cmu-like.bvh",
+    "--bvh-prefix",
+    "mixamorig:"
+);
+golden!(
+    err_mapping_name_unknown,
+    "import",
+    "cmu-like.bvh",
+    "--mapping",
+    "no-such-bvh"
+);
+
+/// The joints of huston-male-50, in body order.
+const JOINTS: [&str; 17] = [
+    "pelvis",
+    "lumbar",
+    "thoracic",
+    "left_shoulder",
+    "left_elbow",
+    "left_wrist",
+    "lower_neck",
+    "upper_neck",
+    "right_shoulder",
+    "right_elbow",
+    "right_wrist",
+    "right_hip",
+    "right_knee",
+    "right_ankle",
+    "left_hip",
+    "left_knee",
+    "left_ankle",
+];
+
+#[test]
+fn a_knee_flexed_112_degrees_converts_to_112_with_no_jumps() {
+    // An old soma .mot (Bryant angles, no sequence line): a knee flexed 112° about y can only
+    // be written there as alpha 180, beta 68, gamma 180 (Rx(π) Ry(68°) Rz(π) = Ry(112°)),
+    // and one flexed 80° as 0, 80, 0.
+    let d = scratch("knee112");
+    let mut s =
+        String::from("old\nversion=1\ninDegrees=yes\nendheader\ntime\troot_tx\troot_ty\troot_tz");
+    for j in JOINTS {
+        s.push_str(&format!("\t{j}_alpha\t{j}_beta\t{j}_gamma"));
+    }
+    s.push('\n');
+    for (i, knee) in [[0.0, 80.0, 0.0], [180.0, 68.0, 180.0], [0.0, 80.0, 0.0]]
+        .iter()
+        .enumerate()
+    {
+        s.push_str(&format!("{}\t0\t1\t0", i as f64 * 0.01));
+        for j in JOINTS {
+            let a = if j == "right_knee" { *knee } else { [0.0; 3] };
+            s.push_str(&format!("\t{}\t{}\t{}", a[0], a[1], a[2]));
+        }
+        s.push('\n');
+    }
+    write(&d, "old.mot", &s);
+    let r = soma_in(&d, &["import", "old.mot", "-o", "new.mot"]);
+    assert!(r.starts_with("exit: 0"), "{r}");
+    assert!(
+        r.contains("right_knee (yxz)       alpha     0.00 ..    0.00  beta    80.00 ..  112.00  gamma     0.00 ..    0.00"),
+        "{r}"
+    );
+    let new = read(&d, "new.mot");
+    assert!(new.contains("right_knee:yxz"));
+    let rows = mot_numbers(&new);
+    let k = 4 + 3 * 12; // time, root (3), then right_knee (body 13) alpha, beta, gamma
+    let knee: Vec<[f64; 3]> = rows.iter().map(|r| [r[k], r[k + 1], r[k + 2]]).collect();
+    for (got, want) in knee
+        .iter()
+        .zip([[0.0, 80.0, 0.0], [0.0, 112.0, 0.0], [0.0, 80.0, 0.0]])
+    {
+        for (g, w) in got.iter().zip(want) {
+            assert!((g - w).abs() < 1e-6, "{knee:?}");
+        }
+    }
+    // The converted file reads back to the same summary.
+    let back = soma_in(&d, &["import", "new.mot"]);
+    assert!(back.contains("beta    80.00 ..  112.00"), "{back}");
+}
+
+#[test]
+fn view_takes_a_motion_window() {
+    let d = scratch("view-window");
+    let r = soma_in(
+        &d,
+        &[
+            "view",
+            "--motion",
+            "elbow.mot",
+            "--start",
+            "0.2",
+            "--end",
+            "0.4",
+            "-o",
+            "v.html",
+        ],
+    );
+    assert!(r.starts_with("exit: 0"), "{r}");
+    let bad = soma_in(
+        &d,
+        &[
+            "view",
+            "--motion",
+            "elbow.mot",
+            "--start",
+            "9",
+            "-o",
+            "w.html",
+        ],
+    );
+    assert!(bad.contains("time window: no sample from 9 s"), "{bad}");
+}

@@ -411,10 +411,10 @@ fn bvh_motion(
         warnings.push(match n {
             0 => "--drop-tpose: the file does not begin with a rest pose (T-pose): no frame dropped".to_string(),
             _ => format!(
-                "--drop-tpose: dropped the {n} leading rest-pose (T-pose) frame(s), to {} s; the motion starts at {} s (frame {})",
+                "--drop-tpose: dropped {n} leading rest-pose (T-pose) frame(s) (t = 0 s to {} s); the motion starts at frame {}, t = {} s",
                 (n - 1) as f64 * b.frame_time,
-                n as f64 * b.frame_time,
-                n + 1
+                n + 1,
+                n as f64 * b.frame_time
             ),
         });
     }

@@ -276,7 +276,7 @@ fn cmu_walk_with_its_t_pose_frame_dropped() {
     assert_eq!(d.motion.time_s[0], 0.0083333);
     assert_eq!(d.motion.frames[0], r.motion.frames[1]);
     assert!(d.warnings[0]
-        .starts_with("--drop-tpose: dropped the 1 leading rest-pose (T-pose) frame(s)"));
+        .starts_with("--drop-tpose: dropped 1 leading rest-pose (T-pose) frame(s) (t = 0 s to 0 s); the motion starts at frame 2, t = 0.0083333 s"));
     // At scale 1 (file units taken as metres) the 30-unit skeleton is 30 m tall: a hint.
     let (s, _) = real_bvh("cmu-12_01-walk-cut.bvh", "cmu-bvh", options());
     assert!(
