@@ -19,7 +19,7 @@ use soma::io::import::parse_trc_bytes;
 use soma::io::import::CoordinateMapping;
 use soma::io::import::SkeletonMapping;
 use soma::io::import::{parse_bvh, Bvh};
-use soma::io::import::{parse_motion, ImportOptions, MotionFormat};
+use soma::io::import::{parse_motion, parse_motion_report, soma_mot, ImportOptions, MotionFormat};
 use soma::io::import::{parse_storage, Storage};
 use soma::io::model_file::{parse_model, Syntax};
 use soma::io::pose_file::parse_pose;
@@ -185,15 +185,32 @@ pub fn measurements_text(data: &[u8]) {
 }
 
 /// Reads a motion as `soma import FILE`: import it for the default model with the default
-/// options and mapping, then check the motion against the model.
+/// options and mapping, then check the motion against the model and write it as soma's
+/// `.mot` (`-o F.mot`: the angles in each joint's sequence); then again with the options
+/// (a time window, the BVH T-pose drop, root offset and a name prefix that may match nothing).
 fn motion(data: &[u8], format: MotionFormat, file: &str) {
     if let Some(t) = text(data) {
         let model = default_model();
         let r = parse_motion(model, t, file, format, None, &ImportOptions::default());
         match r {
-            Ok(m) => report(m.validate(model)),
+            Ok(m) => {
+                report(m.validate(model));
+                if m.validate(model).is_ok() {
+                    report(soma_mot(model, &m).map(|s| black_box(s.len())));
+                }
+            }
             Err(e) => report::<(), _>(Err(e)),
         }
+        let o = ImportOptions {
+            start_s: Some(0.01),
+            end_s: Some(0.5),
+            drop_tpose: true,
+            bvh_ignore_root_offset: true,
+            bvh_prefix: Some("mixamorig:".into()),
+            ..ImportOptions::default()
+        };
+        let r = parse_motion_report(model, t, file, format, None, &o);
+        report(r.map(|i| black_box(i.warnings.len())));
     }
 }
 

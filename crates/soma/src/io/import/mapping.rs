@@ -460,31 +460,7 @@ impl CoordinateMapping {
         } else {
             1.0
         };
-        let mut frames = Vec::with_capacity(table.rows.len());
-        for row in &table.rows {
-            let mut c = Configuration {
-                p_OO1_0: Vector3::zeros(),
-                S_JK: vec![Matrix3::identity(); model.len()],
-            };
-            for (i, r) in root.iter().enumerate() {
-                if let Some((j, s)) = r {
-                    c.p_OO1_0[i] = s * row[*j] + 0.0; // no -0
-                }
-            }
-            if self.root.iter().all(Option::is_none) {
-                c.p_OO1_0 = Configuration::reference(model).p_OO1_0;
-            }
-            for (b, steps) in &joints {
-                let mut s = Matrix3::identity();
-                for (j, axis) in steps {
-                    if let Some(j) = j {
-                        s *= axis.rotation_matrix(row[*j] * to_rad);
-                    }
-                }
-                c.S_JK[*b] = s;
-            }
-            frames.push(c);
-        }
+        let frames = self.frames(model, table, &root, &joints, to_rad);
         Ok((
             Motion {
                 source: format!(
@@ -499,5 +475,44 @@ impl CoordinateMapping {
             },
             warnings,
         ))
+    }
+
+    /// One configuration per row of `table`: the root components from their columns
+    /// (`root`: column and sign), each joint's S_JK from its steps (a column, or none: 0,
+    /// and an axis), angles times `to_rad`.
+    fn frames(
+        &self,
+        model: &Model,
+        table: &Storage,
+        root: &[Option<(usize, f64)>; 3],
+        joints: &[(usize, Vec<(Option<usize>, SignedAxis)>)],
+        to_rad: f64,
+    ) -> Vec<Configuration> {
+        let mut frames = Vec::with_capacity(table.rows.len());
+        for row in &table.rows {
+            let mut c = Configuration {
+                p_OO1_0: Vector3::zeros(),
+                S_JK: vec![Matrix3::identity(); model.len()],
+            };
+            for (i, r) in root.iter().enumerate() {
+                if let Some((j, s)) = r {
+                    c.p_OO1_0[i] = s * row[*j] + 0.0; // no -0
+                }
+            }
+            if self.root.iter().all(Option::is_none) {
+                c.p_OO1_0 = Configuration::reference(model).p_OO1_0;
+            }
+            for (b, steps) in joints {
+                let mut s = Matrix3::identity();
+                for (j, axis) in steps {
+                    if let Some(j) = j {
+                        s *= axis.rotation_matrix(row[*j] * to_rad);
+                    }
+                }
+                c.S_JK[*b] = s;
+            }
+            frames.push(c);
+        }
+        frames
     }
 }

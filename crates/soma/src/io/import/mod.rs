@@ -433,6 +433,6 @@ fn bvh_motion(
 }
 
 #[cfg(test)]
-mod tests;
+mod real_tests;
 #[cfg(test)]
-mod tests_real;
+mod tests;
