@@ -96,6 +96,10 @@ pub struct JointMap {
     pub line: Option<usize>,
 }
 
+/// One mapped joint as applied to a file: its body index (0-based) and its steps, each a
+/// column (`None`: the file lacks it, the angle is 0) and an axis.
+type JointSteps = (usize, Vec<(Option<usize>, SignedAxis)>);
+
 /// A mapping of Storage columns onto soma's coordinates.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CoordinateMapping {
@@ -399,7 +403,7 @@ impl CoordinateMapping {
             }
         }
         // (body index, [(column or none: 0, axis)])
-        let mut joints: Vec<(usize, Vec<(Option<usize>, SignedAxis)>)> = Vec::new();
+        let mut joints: Vec<JointSteps> = Vec::new();
         for jm in &self.joints {
             let body = model.find_joint(&jm.joint).ok_or_else(|| {
                 let names: Vec<&str> = model.bodies().iter().map(|b| b.joint.as_str()).collect();
@@ -485,7 +489,7 @@ impl CoordinateMapping {
         model: &Model,
         table: &Storage,
         root: &[Option<(usize, f64)>; 3],
-        joints: &[(usize, Vec<(Option<usize>, SignedAxis)>)],
+        joints: &[JointSteps],
         to_rad: f64,
     ) -> Vec<Configuration> {
         let mut frames = Vec::with_capacity(table.rows.len());
