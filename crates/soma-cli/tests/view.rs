@@ -566,7 +566,7 @@ fn err_view_motion_truncated() {
     let d = work("motion-bad");
     std::fs::write(
         d.join("bad.mot"),
-        "version=1\nnRows=2\nnColumns=2\nendheader\ntime\tx\n0\t1\n",
+        "version=1\nnRows=2\nnColumns=2\nendheader\ntime\tx\n0\t1\n0.1",
     )
     .unwrap();
     insta::assert_snapshot!(soma(&d, &["view", "--motion", "bad.mot"]));
