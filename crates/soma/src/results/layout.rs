@@ -60,7 +60,7 @@ pub const FILES: [(&str, &str); 13] = [
     ),
     (
         "trajectory.mot",
-        "OpenSim motion (Storage) file of q: root position in OpenSim's Y-up axes, angles in deg",
+        "OpenSim motion (Storage) file: root position in OpenSim's Y-up axes, angles in deg in each joint's sequence (soma_angle_sequences)",
     ),
     (
         "joint_moments.csv",
