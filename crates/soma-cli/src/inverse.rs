@@ -12,7 +12,7 @@ use soma::ground_reaction::{
 use soma::inverse_motion::{
     inverse_dynamics_of_motion, InverseMotion, InverseSettings, DEFAULT_CUTOFF_HZ,
 };
-use soma::io::import::{load_external_loads, load_grf, load_motion, ExternalLoads, GrfFile};
+use soma::io::import::{load_external_loads, load_grf, ExternalLoads, GrfFile};
 use soma::io::scenario::load_scenario;
 use soma::model::Model;
 use soma::motion::Motion;
@@ -66,7 +66,7 @@ pub fn inverse_motion(
     output: Option<&str>,
     format: Format,
 ) -> Result<String, CliError> {
-    let motion = load_motion(model, Path::new(file), &args.options()?)?;
+    let motion = crate::import::load_motion_warned(model, file, args)?;
     let mut settings = inverse_settings(model, cutoff, no_filter, loads_from)?;
     let measured = measured(model, &motion, grf, settings.cutoff_hz)?;
     if let Some(m) = &measured {
