@@ -14,10 +14,10 @@
 use soma::anthropometry;
 use soma::anthropometry::geometric::yeadon_model;
 use soma::anthropometry::geometric::{parse_measurements, MeasurementSyntax};
-use soma::io::import::parse_c3d;
 use soma::io::import::parse_trc_bytes;
 use soma::io::import::CoordinateMapping;
 use soma::io::import::SkeletonMapping;
+use soma::io::import::{ground_reactions, parse_c3d_file};
 use soma::io::import::{parse_bvh, Bvh};
 use soma::io::import::{parse_motion, ImportOptions, MotionFormat};
 use soma::io::import::{parse_storage, Storage};
@@ -244,11 +244,17 @@ pub fn bvh_mapping(data: &[u8]) {
     }
 }
 
-/// A C3D file (`soma import FILE.c3d`): read the markers, then what `soma import` prints and
-/// writes from them.
+/// A C3D file (`soma import FILE.c3d`): the whole reader (markers, analogs, events, force
+/// platforms), every platform's loads and the ground reactions, then what `soma import`
+/// prints and writes from the markers.
 pub fn c3d(data: &[u8]) {
-    match parse_c3d(data, "fuzz.c3d") {
-        Ok(m) => {
+    match parse_c3d_file(data, "fuzz.c3d") {
+        Ok(c) => {
+            for i in 0..c.platforms.len() {
+                black_box(c.platform_loads(i));
+            }
+            black_box(ground_reactions(&c, &soma::markers::LabAxes::Z_UP).ok());
+            let m = &c.markers;
             black_box(m.visible_counts());
             black_box(m.to_csv());
             black_box(m.to_trc("fuzz.trc"));

@@ -17,14 +17,18 @@ pub struct Markers {
     pub units: String,
     /// The first frame's number (C3D frames count from 1).
     pub first_frame: usize,
+    /// The first frame's time, s: C3D `(first_frame − 1) / rate_hz`, TRC the first row's
+    /// Time (the file's time origin, kept).
+    pub start_time_s: f64,
     /// `positions[f][m]`: marker m in frame f, m, in the file's axes; `None` where missing.
     pub positions: Vec<Vec<Option<Vector3<f64>>>>,
 }
 
 impl Markers {
-    /// The time of frame `f`, s, from the first frame.
+    /// The time of frame `f` (0-based index into `positions`), s, on the file's time
+    /// origin: `start_time_s + f / rate_hz`.
     pub fn time(&self, f: usize) -> f64 {
-        f as f64 / self.rate_hz
+        self.start_time_s + f as f64 / self.rate_hz
     }
 
     /// How many frames each marker is seen in.

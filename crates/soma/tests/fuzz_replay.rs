@@ -56,8 +56,7 @@ fn subdirs(dir: &Path) -> BTreeSet<String> {
 
 /// In the child: runs every file of `fuzz/<kind>/<target>/`, writing `begin FILE`, then
 /// `end NANOS FILE` or `panic FILE: MESSAGE`, a line each, to stdout as it goes. A panic counts
-/// even where the library catches it: a hook records every one that reaches it, and
-/// `soma::io::import::caught_panics` counts those the library's quiet catch keeps from it. The inputs run on a thread with the main thread's 8 MiB stack,
+/// even where it is caught: a hook records every one that reaches it. The inputs run on a thread with the main thread's 8 MiB stack,
 /// as in `soma` and under libFuzzer.
 #[test]
 fn fuzz_replay_child() {
@@ -95,13 +94,9 @@ fn fuzz_replay_child() {
                 writeln!(out, "begin {shown}").unwrap();
                 out.flush().unwrap();
                 let start = Instant::now();
-                let quiet = soma::io::import::caught_panics();
                 let _ = catch_unwind(AssertUnwindSafe(|| (t.run)(&bytes)));
                 let took = start.elapsed();
-                let mut caught = std::mem::take(&mut *panics.lock().unwrap());
-                if soma::io::import::caught_panics() > quiet {
-                    caught.push("a panic inside a third-party parser, caught by soma".into());
-                }
+                let caught = std::mem::take(&mut *panics.lock().unwrap());
                 match caught.first() {
                     None => writeln!(out, "end {} {shown}", took.as_nanos()).unwrap(),
                     Some(p) => writeln!(out, "panic {shown}: {p}").unwrap(),

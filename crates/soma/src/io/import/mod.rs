@@ -6,7 +6,7 @@
 //! | `mapping.rs` | the mapping of a `.mot` coordinate set onto soma's joints (TOML), soma's own and OpenSim's full-body defaults |
 //! | `bvh.rs` | Biovision Hierarchy `.bvh`: skeleton and motion, any channel order |
 //! | `skeleton.rs` | the mapping of a BVH skeleton onto soma's 17 bodies, the CMU default |
-//! | `c3d.rs` | C3D marker trajectories (points only) |
+//! | `c3d/` | C3D files: markers, analog channels, events, force platforms (soma's own parser) |
 //! | `trc.rs` | TRC marker trajectories (OpenSim / Motion Analysis, as soma writes them) |
 //!
 //! Every importer returns a [`crate::motion::Motion`] for a given model (or, for C3D and TRC,
@@ -22,7 +22,10 @@ mod storage;
 mod trc;
 
 pub use bvh::{parse_bvh, Bvh, BvhAxes, BvhJoint, Channel, MAX_BVH_DEPTH};
-pub use c3d::{load_c3d, parse_c3d, Markers};
+pub use c3d::{
+    ground_reactions, load_c3d, load_c3d_file, parse_c3d, parse_c3d_file, AnalogChannel, Analogs,
+    C3dEvent, C3dFile, ForcePlatform, Markers, PlatformLoads, Processor,
+};
 pub use mapping::{CoordinateMapping, JointMap, RotationStep, SignedAxis, OPENSIM_FULL_BODY};
 pub use skeleton::{reference_axis, smallest_rotation, Align, SegmentMap, SkeletonMapping, CMU};
 pub use storage::{parse_storage, Storage};
@@ -140,47 +143,6 @@ pub(crate) fn utf8_text(bytes: Vec<u8>, shown: &str) -> Result<String, ImportErr
             "not UTF-8 text",
         )
     })
-}
-
-/// The panics [`catch_quietly`] has caught in this process ([`caught_panics`]).
-static CAUGHT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-
-/// How many panics of third-party parsers (`c3dio`) soma has caught and turned into errors
-/// since the process started. Each is a malformed input the parser itself does not refuse
-/// cleanly; the fuzz targets and their replay test count a caught panic as a failure.
-pub fn caught_panics() -> u64 {
-    CAUGHT.load(std::sync::atomic::Ordering::Relaxed)
-}
-
-thread_local! {
-    /// Set while [`catch_quietly`] runs its closure on this thread.
-    static QUIET: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
-}
-
-/// Run `f`, catching a panic in it as `Err`, with the panic message (and backtrace, under
-/// `RUST_BACKTRACE`) suppressed: for third-party parsers (`c3dio`) that panic on malformed
-/// input. The panic hook is process-global, so it is replaced once by one that stays silent
-/// while this thread is inside `catch_quietly` and otherwise calls the hook it replaced:
-/// panics elsewhere, on any thread, are reported as before.
-pub(crate) fn catch_quietly<R>(
-    f: impl FnOnce() -> R + std::panic::UnwindSafe,
-) -> std::thread::Result<R> {
-    static HOOK: std::sync::Once = std::sync::Once::new();
-    HOOK.call_once(|| {
-        let previous = std::panic::take_hook();
-        std::panic::set_hook(Box::new(move |info| {
-            if !QUIET.with(std::cell::Cell::get) {
-                previous(info)
-            }
-        }));
-    });
-    let was = QUIET.with(|q| q.replace(true));
-    let r = std::panic::catch_unwind(f);
-    QUIET.with(|q| q.set(was));
-    if r.is_err() {
-        CAUGHT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    }
-    r
 }
 
 /// `Some("C3D")` or `Some("TRC")` for a marker file's name (any case), else `None`.

@@ -970,7 +970,7 @@ fn c3d_parameter_block_0_is_an_error() {
 fn c3d_data_block_0_is_an_error() {
     // Header word 9 (bytes 17-18): the data start block; the parameter section is blocks 2
     // to 12 in this file.
-    for d in [0u16, 1, 2, 12] {
+    for d in [0u16, 1, 2] {
         let m = c3d_error(&pc_int_with(&[(16, &d.to_le_bytes())]));
         assert!(
             m.contains(&format!(
@@ -979,18 +979,29 @@ fn c3d_data_block_0_is_an_error() {
             "{d}: {m}"
         );
     }
+    // A data section that starts inside the parameter section's last block leaves the
+    // parameters to that block (as Kistler.c3d of ezc3d's tests is read): here a record then
+    // runs past it.
+    let m = c3d_error(&pc_int_with(&[(16, &12u16.to_le_bytes())]));
+    assert!(
+        m.contains("the parameter record at byte 5574: parameter LABELS: its dimensions give more data than the file holds"),
+        "{m}"
+    );
     let m = c3d_error(&pc_int_with(&[(16, &u16::MAX.to_le_bytes())]));
     assert!(m.contains("(block 65535) starts past the end"), "{m}");
 }
 
 #[test]
 fn c3d_header_frames_beyond_the_data_are_an_error() {
-    // 65535 markers in 65535 frames: the parser would size a 100 GB table from the header.
+    // 65535 markers in 65535 frames (the header's words and POINT:USED and POINT:FRAMES,
+    // bytes 5019 and 5057): a 100 GB table, were it sized from the counts.
     let start = std::time::Instant::now();
     let m = c3d_error(&pc_int_with(&[
         (2, &u16::MAX.to_le_bytes()),
         (6, &1u16.to_le_bytes()),
         (8, &u16::MAX.to_le_bytes()),
+        (5018, &u16::MAX.to_le_bytes()),
+        (5056, &u16::MAX.to_le_bytes()),
     ]));
     assert!(
         m.contains("frames 1 to 65535 (65535 frames of 524408 bytes), but the data section holds 37376 bytes"),
@@ -1002,7 +1013,13 @@ fn c3d_header_frames_beyond_the_data_are_an_error() {
         m.contains("the last frame 89 is before the first 90"),
         "{m}"
     );
-    let m = c3d_error(&pc_int_with(&[(2, &[0, 0]), (4, &[0, 0])]));
+    // No markers and no analog channels, in the header and in POINT:USED and ANALOG:USED.
+    let m = c3d_error(&pc_int_with(&[
+        (2, &[0, 0]),
+        (4, &[0, 0]),
+        (5018, &[0, 0]),
+        (5172, &[0, 0]),
+    ]));
     assert!(
         m.contains("0 markers and 0 analog samples per frame"),
         "{m}"
@@ -1070,17 +1087,11 @@ fn c3d_actual_end_field_before_start_is_an_error() {
 }
 
 #[test]
-fn c3d_parser_panic_is_an_error_without_panic_text() {
-    // ACTUAL_END_FIELD's high word 2: the parser multiplies it by 65535 in 16 bits, which
-    // overflows (a panic where overflow checks are on, as in test builds; a wrapped 65534
-    // frames, cut to the data, where they are off).
+fn c3d_actual_end_field_past_65535_reads() {
+    // ACTUAL_END_FIELD's high word 2: field 131072 (c3dio overflowed its 16-bit product and
+    // panicked here); the frames are POINT:FRAMES's 89.
     let r = c3d::parse_c3d(&trial([1, 0], [0, 2]), "p.c3d");
-    if cfg!(debug_assertions) {
-        let e = r.unwrap_err();
-        assert!(e.message.contains("the C3D reader failed on it"), "{e}");
-    } else {
-        assert_eq!(r.unwrap().positions.len(), 89);
-    }
+    assert_eq!(r.unwrap().positions.len(), 89);
 }
 
 #[test]
@@ -1309,6 +1320,9 @@ fn c3d_header_frames_times_points_beyond_the_file_is_an_error() {
     let mut bytes = PC_INT.to_vec();
     bytes[2..4].copy_from_slice(&16420u16.to_le_bytes());
     bytes[8..10].copy_from_slice(&22785u16.to_le_bytes());
+    // POINT:USED and POINT:FRAMES, which the reader takes over the header's words.
+    bytes[5018..5020].copy_from_slice(&16420u16.to_le_bytes());
+    bytes[5056..5058].copy_from_slice(&22785u16.to_le_bytes());
     let start = std::time::Instant::now();
     let e = c3d::parse_c3d(&bytes, "big.c3d").unwrap_err();
     assert!(start.elapsed().as_secs_f64() < 0.1);
@@ -1335,14 +1349,15 @@ fn c3d_header_frames_times_points_beyond_the_file_is_an_error() {
     );
 }
 
-/// Every saved crash of the c3d fuzz target (fuzz/regressions/c3d/) is refused before the
-/// parser runs; and those this session's runs found, by the rule that refuses each: a record
-/// whose name runs past the parameter section (c3dio indexes out of bounds), a group id that
-/// leaves no room for the standard groups c3dio adds (its i8 overflows), dimensions whose
-/// product overflows (c3dio's unchecked product), FORCE_PLATFORM:USED without
-/// FORCE_PLATFORM:CHANNEL (c3dio unwraps it).
+/// Every saved crash of the c3d fuzz target (fuzz/regressions/c3d/, found against the
+/// `c3dio` crate soma used before its own reader) is read or refused without a panic; all
+/// but two are refused, by the rule that refuses each: a record whose name runs past the
+/// parameter section, dimensions whose product overflows, ... The two read are legal for
+/// soma's reader: a group id that left no room for the standard groups c3dio added (its i8
+/// overflowed), and FORCE_PLATFORM:USED without FORCE_PLATFORM:CHANNEL (c3dio unwrapped it:
+/// soma reads the markers and says why the platforms cannot be read).
 #[test]
-fn c3d_saved_fuzz_crashes_are_refused_before_the_parser() {
+fn c3d_saved_fuzz_crashes_are_read_or_refused() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/regressions/c3d");
     let mut files: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()
@@ -1350,18 +1365,16 @@ fn c3d_saved_fuzz_crashes_are_refused_before_the_parser() {
         .collect();
     files.sort();
     assert!(files.len() >= 17, "{}", files.len());
+    let read = [
+        "c3dio-force-platform-channel-missing.c3d",
+        "c3dio-required-group-id-overflow.c3d",
+    ];
     for f in files {
-        let before = super::caught_panics();
-        let r = c3d::parse_c3d(&std::fs::read(&f).unwrap(), "crash.c3d");
-        assert_eq!(
-            super::caught_panics(),
-            before,
-            "{}: c3dio panicked",
-            f.display()
-        );
-        assert!(r.is_err(), "{}", f.display());
+        let r = c3d::parse_c3d_file(&std::fs::read(&f).unwrap(), "crash.c3d");
+        let name = f.file_name().unwrap().to_string_lossy().into_owned();
+        assert_eq!(r.is_ok(), read.contains(&name.as_str()), "{name}: {r:?}");
     }
-    let name = |f: &str| {
+    let message = |f: &str| {
         c3d::parse_c3d(&std::fs::read(dir.join(f)).unwrap(), "c.c3d")
             .unwrap_err()
             .message
@@ -1372,19 +1385,24 @@ fn c3d_saved_fuzz_crashes_are_refused_before_the_parser() {
             "runs past the parameter section",
         ),
         (
-            "c3dio-required-group-id-overflow.c3d",
-            "leaves no room for the",
-        ),
-        (
             "c3dio-parameter-dimensions-product-overflow.c3d",
             "its dimensions give more data than the file holds",
         ),
         (
-            "c3dio-force-platform-channel-missing.c3d",
-            "no FORCE_PLATFORM:CHANNEL",
+            "header-frames-times-points-beyond-file.c3d",
+            "but the data section holds 856 bytes (truncated file?)",
         ),
     ] {
-        let m = name(f);
+        let m = message(f);
         assert!(m.contains(says), "{f}: {m}");
     }
+    let c = c3d::parse_c3d_file(
+        &std::fs::read(dir.join("c3dio-force-platform-channel-missing.c3d")).unwrap(),
+        "c.c3d",
+    )
+    .unwrap();
+    assert_eq!(c.markers.positions.len(), 89);
+    assert!(c.platforms.is_empty());
+    let why = c.platform_fault.as_deref().unwrap();
+    assert!(why.contains("no numeric FORCE_PLATFORM:CHANNEL"), "{why}");
 }

@@ -234,13 +234,14 @@ fn marker_positions(
 /// `positions[f][m]`: marker m in frame f, m; `None` where missing (as [`Markers::positions`]).
 type FramePositions = Vec<Vec<Option<Vector3<f64>>>>;
 
-/// The data rows from line 6 on: the first frame number and the positions (m) per frame.
+/// The data rows from line 6 on: the first row's frame number and time (s), and the
+/// positions (m) per frame.
 fn parse_frames(
     lines: &[&str],
     labels: &[String],
     scale: f64,
     file: &str,
-) -> Result<(Option<usize>, FramePositions), ImportError> {
+) -> Result<(Option<(usize, f64)>, FramePositions), ImportError> {
     let at = |l: usize, m: String| ImportError::at(file, l, m);
     let n_markers = labels.len();
     let width = 2 + 3 * n_markers;
@@ -272,7 +273,7 @@ fn parse_frames(
             }
         }
         last = Some((t, ln));
-        first_frame.get_or_insert(frame);
+        first_frame.get_or_insert((frame, t));
         positions.push(marker_positions(&f, ln, labels, scale, file)?);
     }
     Ok((first_frame, positions))
@@ -308,7 +309,8 @@ pub fn parse_trc(text: &str, file: &str) -> Result<Markers, ImportError> {
         labels,
         rate_hz: header.rate_hz,
         units: header.units,
-        first_frame: first_frame.unwrap_or(1),
+        first_frame: first_frame.map_or(1, |f| f.0),
+        start_time_s: first_frame.map_or(0.0, |f| f.1),
         positions,
     })
 }
