@@ -8,8 +8,6 @@ use serde_json::json;
 use soma::inverse_motion::{
     inverse_dynamics_of_motion, InverseMotion, InverseSettings, DEFAULT_CUTOFF_HZ,
 };
-use soma::io::import::load_c3d;
-use soma::io::import::load_trc;
 use soma::io::import::BvhAxes;
 use soma::io::import::{load_motion, ImportOptions, MotionFormat};
 use soma::io::scenario::load_scenario;
@@ -302,7 +300,7 @@ fn soma_mot(model: &Model, m: &Motion) -> Result<String, CliError> {
 /// A label from a file as shown in a summary: control characters (tab, newline, escape)
 /// written as Rust escapes (`\t`, `\n`, `\u{1b}`), so that a label cannot break the lines
 /// or drive the terminal.
-fn printable(label: &str) -> std::borrow::Cow<'_, str> {
+pub(crate) fn printable(label: &str) -> std::borrow::Cow<'_, str> {
     if !label.chars().any(char::is_control) {
         return label.into();
     }
@@ -334,46 +332,7 @@ pub fn import(
         .map(str::to_ascii_lowercase);
     let mut s = String::new();
     if let Some(kind @ ("c3d" | "trc")) = ext.as_deref() {
-        let m = if kind == "c3d" {
-            load_c3d(path)?
-        } else {
-            load_trc(path)?
-        };
-        let seen = m.visible_counts();
-        let n = m.positions.len();
-        let _ = writeln!(s, "{} markers: {file}", kind.to_ascii_uppercase());
-        let _ = writeln!(
-            s,
-            "frames:  {n} at {} Hz from frame {} ({:.6} s)",
-            m.rate_hz,
-            m.first_frame,
-            n.saturating_sub(1) as f64 / m.rate_hz
-        );
-        let _ = writeln!(s, "units:   {} (written in m)", m.units);
-        let _ = writeln!(s, "markers: {}", m.labels.len());
-        for (l, c) in m.labels.iter().zip(&seen) {
-            let _ = writeln!(s, "  {:<16} seen in {c} of {n} frames", printable(l));
-        }
-        if let Some(o) = output {
-            let lower = o.to_ascii_lowercase();
-            let text = if lower.ends_with(".trc") {
-                m.to_trc(
-                    Path::new(o)
-                        .file_name()
-                        .and_then(|f| f.to_str())
-                        .unwrap_or(o),
-                )
-            } else if lower.ends_with(".csv") {
-                m.to_csv()
-            } else {
-                return Err(CliError(format!(
-                    "-o {o}: markers are written as .csv or .trc"
-                )));
-            };
-            write_atomically(Path::new(o), text.as_bytes())?;
-            let _ = writeln!(s, "written: {o}");
-        }
-        return Ok(s);
+        return crate::markers_report::import_markers(file, kind, output);
     }
     let m = load_motion(model, path, &args.options()?)?;
     m.validate(model)

@@ -7,6 +7,7 @@ mod export;
 mod generate;
 mod import;
 mod kinematics_report;
+mod markers_report;
 mod report;
 mod simulate;
 mod study;
