@@ -599,17 +599,24 @@ fn c3d_header_frames_beyond_the_data_are_an_error() {
     refused(
         "c3d-frames",
         "f.c3d",
-        &c3d_with(&[(2, &[0xff, 0xff]), (8, &[0xff, 0xff])]),
+        // The header's marker count and last frame, and POINT:USED and POINT:FRAMES (which
+        // the reader takes over the header's words).
+        &c3d_with(&[
+            (2, &[0xff, 0xff]),
+            (8, &[0xff, 0xff]),
+            (5018, &[0xff, 0xff]),
+            (5056, &[0xff, 0xff]),
+        ]),
         "frames 1 to 65535 (65535 frames of 524408 bytes), but the data section holds 37376 bytes",
         2.0,
     );
 }
 
 #[test]
-fn c3d_parser_panic_prints_no_panic_text() {
-    // A TRIAL group appended to the parameter section whose ACTUAL_END_FIELD high word (2)
-    // overflows the parser's 16-bit arithmetic: a panic inside c3dio where overflow checks are
-    // on (test builds), which must reach the user as one clean line.
+fn c3d_actual_end_field_past_65535_reads() {
+    // A TRIAL group appended to the parameter section whose ACTUAL_END_FIELD high word is 2
+    // (field 131072; the c3dio crate soma used before overflowed its 16-bit product there and
+    // panicked): the file reads, its 89 frames.
     let mut rec: Vec<u8> = vec![5, (-6i8) as u8];
     rec.extend(b"TRIAL");
     rec.extend([3, 0, 0]);
@@ -624,16 +631,13 @@ fn c3d_parser_panic_prints_no_panic_text() {
         rec.extend(v[1].to_le_bytes());
         rec.push(0);
     }
-    let bytes = c3d_with(&[(5748, &rec)]);
-    if cfg!(debug_assertions) {
-        refused(
-            "c3d-panic",
-            "p.c3d",
-            &bytes,
-            "the C3D reader failed on it",
-            2.0,
-        );
-    }
+    let d = scratch("c3d-trial");
+    std::fs::write(d.join("t.c3d"), c3d_with(&[(5748, &rec)])).unwrap();
+    let r = soma_in(&d, &["import", "t.c3d"]);
+    assert!(
+        r.starts_with("exit: 0") && r.contains("frames:  89 at 50 Hz, frame 1 to 89,"),
+        "{r}"
+    );
 }
 
 #[test]
@@ -673,9 +677,15 @@ fn import_trc_reads_back_the_trc_soma_writes() {
     let c3d = soma_in(&d, &["import", "pc_int.c3d", "-o", "a.csv"]);
     let trc = soma_in(&d, &["import", "m.trc", "-o", "b.csv"]);
     assert!(trc.starts_with("exit: 0"), "{trc}");
-    // The same markers, frames and visibility; units now m.
+    // The same markers, frames and visibility; units now m (and the C3D's analog
+    // channels, platforms and events, which a TRC file does not hold, left out).
     let body = |s: &str| {
+        let mut extras = false;
         s.lines()
+            .filter(|l| {
+                extras = (extras || l.starts_with("analog:")) && !l.starts_with("written:");
+                !extras
+            })
             .filter(|l| !l.starts_with("C3D") && !l.starts_with("TRC") && !l.starts_with("units"))
             .map(|l| l.replace("a.csv", "b.csv"))
             .collect::<Vec<_>>()
@@ -710,3 +720,26 @@ fn trc_frames_count_overflow_is_an_error() {
 }
 
 golden!(err_inverse_trc_is_markers, "inverse", "--motion", "x.trc");
+
+#[test]
+fn import_c3d_reports_analogs_platforms_events_and_the_time_origin() {
+    // ezc3d's Qualisys.c3d: frames 705 to 1044 at 200 Hz, 69 analog channels at 2000 Hz, two
+    // type 2 platforms, 7 gait events.
+    let d = scratch("c3d-qualisys");
+    let src =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/ezc3d-testFiles/Qualisys.c3d");
+    std::fs::copy(src, d.join("q.c3d")).unwrap();
+    let r = soma_in(&d, &["import", "q.c3d"]);
+    assert!(r.starts_with("exit: 0"), "{r}");
+    for line in [
+        "frames:  340 at 200 Hz, frame 705 to 1044, 3.520000 s to 5.215000 s (duration 1.695000 s)\n",
+        "analog:  69 channels at 2000 Hz (10 samples per frame), units V, N, Nmm\n",
+        "force platforms: 2\n",
+        "  1: type 2, analog channels 58 59 60 61 62 63, centre (0.2540, 0.2320, 0.0000) m\n",
+        "events:  7\n",
+        "  LHS at 3.590000 s\n",
+        "  RHS at 5.030000 s\n",
+    ] {
+        assert!(r.contains(line), "`{line}` in {r}");
+    }
+}
