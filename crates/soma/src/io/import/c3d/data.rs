@@ -73,11 +73,9 @@ pub(crate) fn layout(
     };
     let n_markers = p.count("POINT", "USED").unwrap_or(h_markers);
     differs("marker count", h_markers.to_string(), n_markers.to_string());
-    let n_channels = p.count("ANALOG", "USED").unwrap_or(if h_per_channel > 0 {
-        h_analog / h_per_channel
-    } else {
-        0
-    });
+    let n_channels = p
+        .count("ANALOG", "USED")
+        .unwrap_or(h_analog.checked_div(h_per_channel).unwrap_or(0));
     if h_analog != n_channels * h_per_channel {
         return Err(format!(
             "the header's {h_analog} analog samples per frame are not ANALOG:USED {n_channels} times the {h_per_channel} samples per channel (header word 10)"
@@ -107,32 +105,7 @@ pub(crate) fn layout(
         .or_else(|| p.count("POINT", "FRAMES").filter(|&n| n > 0))
         .unwrap_or(h_frames);
     differs("frame count", h_frames.to_string(), n_frames.to_string());
-    let point_rate = match p.number("POINT", "RATE") {
-        Some(r) if r.is_finite() && r > 0.0 => r,
-        _ => h_rate,
-    };
-    if !(point_rate.is_finite() && point_rate > 0.0) {
-        return Err(format!(
-            "the point frame rate {point_rate} (POINT:RATE, else header words 11-12) is not a positive number"
-        ));
-    }
-    if h_rate.is_finite() && h_rate > 0.0 && ((h_rate - point_rate) / point_rate).abs() > 1e-6 {
-        differs(
-            "frame rate",
-            format!("{h_rate} Hz"),
-            format!("{point_rate} Hz"),
-        );
-    }
-    let implied = point_rate * h_per_channel as f64;
-    let analog_rate = match p.number("ANALOG", "RATE") {
-        Some(r) if r.is_finite() && r > 0.0 => r,
-        _ => implied,
-    };
-    if n_channels > 0 && ((analog_rate - implied) / implied.max(1e-300)).abs() > 1e-6 {
-        warnings.push(format!(
-            "ANALOG:RATE {analog_rate} Hz is not the frame rate {point_rate} Hz times the {h_per_channel} analog samples per frame: the samples are timed at {implied} Hz"
-        ));
-    }
+    let (point_rate, analog_rate) = rates(p, h_rate, h_per_channel, n_channels, warnings)?;
     let mut layout = Layout {
         float: scale < 0.0,
         point_scale: scale.abs(),
@@ -142,7 +115,7 @@ pub(crate) fn layout(
         first_frame,
         n_frames,
         point_rate,
-        analog_rate: if n_channels > 0 { implied } else { analog_rate },
+        analog_rate,
         data_at: 512 * (s.data_block - 1),
         proc,
     };
@@ -160,7 +133,7 @@ pub(crate) fn layout(
         // written): its frames are read, as ezc3d reads them. One that ends inside a frame
         // is cut short: an error.
         let whole = data_len / frame_bytes;
-        if whole == 0 || data_len % frame_bytes != 0 {
+        if whole == 0 || !data_len.is_multiple_of(frame_bytes) {
             return Err(format!(
                 "frames {first_frame} to {} ({n_frames} frames of {frame_bytes} bytes), but the data section holds {data_len} bytes (truncated file?)",
                 first_frame + n_frames - 1
@@ -172,6 +145,46 @@ pub(crate) fn layout(
         layout.n_frames = whole as usize;
     }
     Ok(layout)
+}
+
+/// The point rate (POINT:RATE, else the header's) and the analog rate (the point rate times
+/// the samples per channel per frame, which times the samples; ANALOG:RATE where there are
+/// no channels), with a warning where ANALOG:RATE or the header's rate disagree.
+fn rates(
+    p: &Parameters,
+    h_rate: f64,
+    h_per_channel: usize,
+    n_channels: usize,
+    warnings: &mut Vec<String>,
+) -> Result<(f64, f64), String> {
+    let point_rate = match p.number("POINT", "RATE") {
+        Some(r) if r.is_finite() && r > 0.0 => r,
+        _ => h_rate,
+    };
+    if !(point_rate.is_finite() && point_rate > 0.0) {
+        return Err(format!(
+            "the point frame rate {point_rate} (POINT:RATE, else header words 11-12) is not a positive number"
+        ));
+    }
+    if h_rate.is_finite() && h_rate > 0.0 && ((h_rate - point_rate) / point_rate).abs() > 1e-6 {
+        warnings.push(format!(
+            "the header's frame rate is {h_rate} Hz but POINT:RATE says {point_rate} Hz: POINT:RATE is used (as ezc3d does)"
+        ));
+    }
+    let implied = point_rate * h_per_channel as f64;
+    let analog_rate = match p.number("ANALOG", "RATE") {
+        Some(r) if r.is_finite() && r > 0.0 => r,
+        _ => implied,
+    };
+    if n_channels > 0 && ((analog_rate - implied) / implied.max(1e-300)).abs() > 1e-6 {
+        warnings.push(format!(
+            "ANALOG:RATE {analog_rate} Hz is not the frame rate {point_rate} Hz times the {h_per_channel} analog samples per frame: the samples are timed at {implied} Hz"
+        ));
+    }
+    Ok((
+        point_rate,
+        if n_channels > 0 { implied } else { analog_rate },
+    ))
 }
 
 /// The points: `positions[f][m]` in m (file units × `metres`), `None` where the residual

@@ -96,7 +96,7 @@ fn read_plate(
     metres: f64,
 ) -> Result<ForcePlatform, String> {
     let t = g.types[k];
-    let plate_type = (t as u8 as f64 == t).then_some(t as u8).unwrap_or(0);
+    let plate_type = if t as u8 as f64 == t { t as u8 } else { 0 };
     let n = channel_count(plate_type)
         .ok_or_else(|| format!("type {t} is not read (soma reads types 1, 2, 3 and 4)"))?;
     let per_plate = g.per_plate;
