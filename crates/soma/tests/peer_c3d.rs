@@ -171,12 +171,12 @@ fn ezc3d_agrees_on_every_test_file() {
                 c.analogs.rate_hz
             );
         }
-        // Markers: float files to f32's precision at their size, integer files exactly
-        // (the same int16 times the same scale).
+        // Markers: the same f32, or int16 times scale, in f64: equal but for the rounding of
+        // the unit conversion (2.3e-13 file units measured at worst).
         if !m.positions.is_empty() {
             let d = first_frame_difference(&c, theirs);
             assert!(
-                d < 1e-3,
+                d < 1e-9,
                 "{name}: first-frame markers differ by {d:e} file units"
             );
             eprintln!("{name}: first frame's markers within {d:.1e} file units");
@@ -197,8 +197,9 @@ fn ezc3d_agrees_on_every_test_file() {
             eprintln!(
                 "{name}: {n} platforms, {k} loaded samples: force {df:.1e}, COP {dp:.1e}, free moment {dt:.1e} (relative)"
             );
+            // Measured at worst 4.1e-16, 6.6e-16 and 1.0e-16: the same formulas in f64.
             assert!(
-                df < 1e-6 && dp < 1e-6 && dt < 1e-6,
+                df < 1e-12 && dp < 1e-12 && dt < 1e-12,
                 "{name}: {df:e} {dp:e} {dt:e}"
             );
             compared_platforms += c.platforms.len();
