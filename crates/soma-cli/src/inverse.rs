@@ -12,8 +12,12 @@ use soma::ground_reaction::{
 use soma::inverse_motion::{
     inverse_dynamics_of_motion, InverseMotion, InverseSettings, DEFAULT_CUTOFF_HZ,
 };
-use soma::io::import::{load_external_loads, load_grf, ExternalLoads, GrfFile};
+use soma::io::import::{
+    ground_reactions as c3d_ground_reactions, load_c3d_file, load_external_loads, load_grf,
+    ExternalLoads, GrfFile,
+};
 use soma::io::scenario::load_scenario;
+use soma::markers::LabAxes;
 use soma::model::Model;
 use soma::motion::Motion;
 use std::fmt::Write as _;
@@ -39,6 +43,12 @@ pub struct GrfArgs {
     /// model's mass).
     #[arg(long = "per-kg")]
     pub per_kg: bool,
+    /// With a C3D --grf: the laboratory's up axis (x, y, z, -x, -y, -z).
+    #[arg(long = "lab-up", default_value = "z", allow_hyphen_values = true)]
+    pub lab_up: String,
+    /// With a C3D --grf: the laboratory's forward axis (the direction of walking).
+    #[arg(long = "lab-forward", default_value = "x", allow_hyphen_values = true)]
+    pub lab_forward: String,
 }
 
 impl GrfArgs {
@@ -158,20 +168,25 @@ fn measured(
         (None, None) => return Ok(None),
     };
     let path = Path::new(&file);
-    if path
+    let is_c3d = path
         .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("c3d"))
-    {
-        // The lead wires the C3D reader's force platforms here at merge:
-        // soma::io::import::c3d::ground_reactions(&C3dFile, &LabAxes) -> GroundReactions.
-        return Err(CliError(format!(
-            "--grf {file}: C3D force platforms: not yet wired"
-        )));
+        .is_some_and(|e| e.eq_ignore_ascii_case("c3d"));
+    if is_c3d {
+        if let Some(x) = &xml {
+            return Err(CliError(format!(
+                "--external-loads {}: names OpenSim GRF columns; a C3D file's platforms are assigned to the feet automatically (leave out --external-loads)",
+                x.file
+            )));
+        }
     }
-    let columns: Option<Vec<_>> = xml
-        .as_ref()
-        .map(|x| x.forces.iter().map(|f| f.columns.clone()).collect());
-    let grf = load_grf(path, columns.as_deref())?;
+    let grf = if is_c3d {
+        c3d_plates(&file, args)?
+    } else {
+        let columns: Option<Vec<_>> = xml
+            .as_ref()
+            .map(|x| x.forces.iter().map(|f| f.columns.clone()).collect());
+        load_grf(path, columns.as_deref())?
+    };
     let bodies: Option<Vec<Option<usize>>> = xml
         .as_ref()
         .map(|x| x.forces.iter().map(|f| Some(f.body)).collect());
@@ -195,6 +210,24 @@ fn measured(
         threshold_n,
         loads,
     }))
+}
+
+/// The force platforms of a C3D file, in soma's R by `--lab-up`/`--lab-forward` (the file's
+/// laboratory axes, Z up and X forward by default, as `soma ik` takes its markers).
+fn c3d_plates(file: &str, args: &GrfArgs) -> Result<GrfFile, CliError> {
+    let axes = LabAxes::parse(&args.lab_up, &args.lab_forward).ok_or_else(|| {
+        CliError(format!(
+            "--lab-up {} --lab-forward {}: each must be one of x, y, z, -x, -y, -z, and they must be different axes",
+            args.lab_up, args.lab_forward
+        ))
+    })?;
+    let c3d = load_c3d_file(Path::new(file))?;
+    let reactions = c3d_ground_reactions(&c3d, &axes)?;
+    Ok(GrfFile {
+        reactions,
+        columns: Vec::new(),
+        warnings: c3d.warnings,
+    })
 }
 
 /// The filter of `--cutoff` / `--no-filter`, and the gravity and loads of `--loads-from`.

@@ -9,6 +9,7 @@ mod ik;
 mod import;
 mod inverse;
 mod kinematics_report;
+mod markers_report;
 mod report;
 mod simulate;
 mod study;

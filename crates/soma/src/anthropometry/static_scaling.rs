@@ -412,6 +412,7 @@ mod tests {
             rate_hz: 60.0,
             units: "m".into(),
             first_frame: 1,
+            start_time_s: 0.0,
             positions: vec![
                 p.iter()
                     .map(|x| Some(x * 1.1 + Vector3::new(0.3, 0.0, 1.0)))

@@ -103,6 +103,7 @@ fn synthetic_markers(
         rate_hz: 50.0,
         units: "m".into(),
         first_frame: 1,
+        start_time_s: 0.0,
         positions,
     }
 }

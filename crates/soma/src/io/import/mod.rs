@@ -8,7 +8,7 @@
 //! | `bvh.rs` | Biovision Hierarchy `.bvh`: skeleton and motion, any channel order |
 //! | `bvh_prep.rs` | a BVH made ready for mapping: a name prefix stripped, leading rest-pose frames dropped, the rest pose's stature |
 //! | `skeleton.rs` | the mapping of a BVH skeleton onto soma's 17 bodies; the built-in mappings (CMU, 3ds Max, Mixamo, Poser/DAZ, HumanIK) |
-//! | `c3d.rs` | C3D marker trajectories (points only) |
+//! | `c3d/` | C3D files: markers, analog channels, events, force platforms (soma's own parser) |
 //! | `grf.rs` | OpenSim ground-reaction `.mot` / `.sto` (force plates) |
 //! | `external_loads.rs` | OpenSim ExternalLoads `.xml` (which body each plate loads) |
 //! | `trc.rs` | TRC marker trajectories (OpenSim / Motion Analysis, as soma writes them) |
@@ -35,7 +35,10 @@ pub use bvh_prep::{
     JUMP_WINDOW, PLAUSIBLE_STATURE_M, REST_POSE_JUMP_DEG, REST_POSE_JUMP_RATIO,
     REST_POSE_TOLERANCE_DEG,
 };
-pub use c3d::{load_c3d, parse_c3d, Markers};
+pub use c3d::{
+    ground_reactions, load_c3d, load_c3d_file, parse_c3d, parse_c3d_file, AnalogChannel, Analogs,
+    C3dEvent, C3dFile, ForcePlatform, Markers, PlatformLoads, Processor,
+};
 pub use external_loads::{
     load_external_loads, parse_external_loads, soma_body_of, ExternalForceEntry, ExternalLoads,
     MAX_XML_BYTES, MAX_XML_DEPTH,
@@ -193,47 +196,6 @@ pub(crate) fn utf8_text(bytes: Vec<u8>, shown: &str) -> Result<String, ImportErr
             "not UTF-8 text",
         )
     })
-}
-
-/// The panics [`catch_quietly`] has caught in this process ([`caught_panics`]).
-static CAUGHT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-
-/// How many panics of third-party parsers (`c3dio`) soma has caught and turned into errors
-/// since the process started. Each is a malformed input the parser itself does not refuse
-/// cleanly; the fuzz targets and their replay test count a caught panic as a failure.
-pub fn caught_panics() -> u64 {
-    CAUGHT.load(std::sync::atomic::Ordering::Relaxed)
-}
-
-thread_local! {
-    /// Set while [`catch_quietly`] runs its closure on this thread.
-    static QUIET: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
-}
-
-/// Run `f`, catching a panic in it as `Err`, with the panic message (and backtrace, under
-/// `RUST_BACKTRACE`) suppressed: for third-party parsers (`c3dio`) that panic on malformed
-/// input. The panic hook is process-global, so it is replaced once by one that stays silent
-/// while this thread is inside `catch_quietly` and otherwise calls the hook it replaced:
-/// panics elsewhere, on any thread, are reported as before.
-pub(crate) fn catch_quietly<R>(
-    f: impl FnOnce() -> R + std::panic::UnwindSafe,
-) -> std::thread::Result<R> {
-    static HOOK: std::sync::Once = std::sync::Once::new();
-    HOOK.call_once(|| {
-        let previous = std::panic::take_hook();
-        std::panic::set_hook(Box::new(move |info| {
-            if !QUIET.with(std::cell::Cell::get) {
-                previous(info)
-            }
-        }));
-    });
-    let was = QUIET.with(|q| q.replace(true));
-    let r = std::panic::catch_unwind(f);
-    QUIET.with(|q| q.set(was));
-    if r.is_err() {
-        CAUGHT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    }
-    r
 }
 
 /// `Some("C3D")` or `Some("TRC")` for a marker file's name (any case), else `None`.
