@@ -18,7 +18,11 @@ Sign convention: OpenSim's <coordinate>_moment is the generalized force about th
 axis (+Z of the OpenSim joint frame for hip flexion, knee angle and, nearly, the ankle);
 soma's y is left, so that axis is soma's -y and the moment compared is -<joint>.my.
 
-Usage: scripts/gait2392_id_compare.py [MOTION] [--soma BIN] [--out PNG] [--no-align-pelvis]
+With --model, that soma model (e.g. the one `soma generate --static` scaled for soma's own IK,
+scripts/gait2392_pipeline.sh) instead of the scaled huston-male-50.
+
+Usage: scripts/gait2392_id_compare.py [MOTION] [--model MODEL] [--soma BIN] [--out PNG]
+       [--no-align-pelvis] [--title TEXT]
 """
 
 import argparse
@@ -105,6 +109,8 @@ def main():
     ap.add_argument("motion", nargs="?", default=os.path.join(DATA, "subject01_walk1_ik.mot"))
     ap.add_argument("--soma", help="the soma binary [default: target/release or debug, PATH]")
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "img", "gait2392-moments.png"))
+    ap.add_argument("--model", help="a soma model file [default: huston-male-50 scaled to the subject]")
+    ap.add_argument("--title", help="the figure's first title line")
     ap.add_argument("--no-align-pelvis", action="store_true",
                     help="use the motion's root as soma's O1 unchanged")
     a = ap.parse_args()
@@ -112,10 +118,11 @@ def main():
     _, labels, _ = read_storage(a.motion)
     align = "pelvis_tilt" in labels and not a.no_align_pelvis
     with tempfile.TemporaryDirectory() as tmp:
-        model = os.path.join(tmp, "subject.toml")
-        subprocess.run(soma + ["generate", "--table", "huston", "--sex", "male", "--stature",
-                               str(STATURE_M), "--mass", str(SUBJECT_KG), "-o", model],
-                       check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        model = a.model or os.path.join(tmp, "subject.toml")
+        if not a.model:
+            subprocess.run(soma + ["generate", "--table", "huston", "--sex", "male", "--stature",
+                                   str(STATURE_M), "--mass", str(SUBJECT_KG), "-o", model],
+                           check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         shown = subprocess.run(soma + ["show", model], check=True, capture_output=True,
                                text=True).stdout
         row = next(l for l in shown.splitlines() if l.split()[:4] == ["12", "upper", "right", "leg"])
@@ -158,7 +165,7 @@ def main():
     for ax in axes[2]:
         ax.set_xlabel("time (s)")
     axes[0][0].legend(fontsize=8)
-    fig.suptitle("Gait2392 walk: joint moments with measured ground reactions\n"
+    fig.suptitle((a.title or "Gait2392 walk: joint moments with measured ground reactions") + "\n"
                  f"motion {os.path.basename(a.motion)}{' (pelvis aligned)' if align else ''}; "
                  "OpenSim's sign (+ about the joint's Z axis)", fontsize=11)
     fig.tight_layout()

@@ -155,7 +155,7 @@ fn bad_inputs() {
     let d = scratch("bad");
     let run = |args: &[&str]| soma_in(&d, args);
     let e = run(&["inverse", "--motion", IK, "--grf", "plates.c3d"]);
-    assert!(e.contains("C3D force platforms: not yet wired"), "{e}");
+    assert!(e.contains("plates.c3d: cannot read the file"), "{e}");
     assert!(e.starts_with("exit: 1"), "{e}");
     let e = run(&["inverse", "--motion", IK, "--grf", "nope.mot"]);
     assert!(e.starts_with("exit: 1") && e.contains("nope.mot"), "{e}");
@@ -209,4 +209,90 @@ fn bad_inputs() {
     // A GRF file without plates.
     let e = run(&["inverse", "--motion", IK, "--grf", IK]);
     assert!(e.contains("no force-plate columns"), "{e}");
+}
+
+/// A soma `.mot` of the reference posture standing still at `root` (soma's R, m) from `t0` to
+/// `t1` s at `hz`.
+fn standing_mot(root: [f64; 3], t0: f64, t1: f64, hz: f64) -> String {
+    let joints = [
+        "pelvis",
+        "lumbar",
+        "thoracic",
+        "left_shoulder",
+        "left_elbow",
+        "left_wrist",
+        "lower_neck",
+        "upper_neck",
+        "right_shoulder",
+        "right_elbow",
+        "right_wrist",
+        "right_hip",
+        "right_knee",
+        "right_ankle",
+        "left_hip",
+        "left_knee",
+        "left_ankle",
+    ];
+    let n = ((t1 - t0) * hz).round() as usize + 1;
+    let mut s = format!(
+        "standing\nversion=1\nnRows={n}\nnColumns={}\ninDegrees=yes\nendheader\ntime\troot_tx\troot_ty\troot_tz",
+        4 + 3 * joints.len()
+    );
+    for j in joints {
+        s.push_str(&format!("\t{j}_alpha\t{j}_beta\t{j}_gamma"));
+    }
+    s.push('\n');
+    for i in 0..n {
+        // OpenSim's axes: (tx, ty, tz) = (x, z, -y).
+        s.push_str(&format!(
+            "{}\t{}\t{}\t{}",
+            t0 + i as f64 / hz,
+            root[0],
+            root[2],
+            -root[1]
+        ));
+        s.push_str(&"\t0".repeat(3 * joints.len()));
+        s.push('\n');
+    }
+    s
+}
+
+#[test]
+fn c3d_force_platforms_are_applied_to_the_nearest_feet() {
+    // ezc3d's Qualisys.c3d: two type 2 plates (centres x 0.254 and 0.763 m, y 0.232 m), 2000 Hz,
+    // 3.52 to 5.215 s on the file's time origin, read with the default lab axes (Z up, X
+    // forward). A body standing still at the origin over the file's times checks the wiring:
+    // each loaded interval goes to a foot and the residual is reported (the walk's markers are
+    // not fitted here, so the residual is large).
+    let d = scratch("c3d");
+    let src =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/ezc3d-testFiles/Qualisys.c3d");
+    std::fs::copy(src, d.join("q.c3d")).unwrap();
+    std::fs::write(
+        d.join("stand.mot"),
+        standing_mot([0.0, 0.0, 1.0], 3.52, 5.2, 100.0),
+    )
+    .unwrap();
+    let out = soma_in(&d, &["inverse", "--motion", "stand.mot", "--grf", "q.c3d"]);
+    assert!(out.starts_with("exit: 0"), "{out}");
+    assert!(out.contains("plate `1` ->"), "{out}");
+    assert!(out.contains("root residual force"), "{out}");
+    let bad = soma_in(
+        &d,
+        &[
+            "inverse",
+            "--motion",
+            "stand.mot",
+            "--grf",
+            "q.c3d",
+            "--lab-up",
+            "z",
+            "--lab-forward",
+            "-z",
+        ],
+    );
+    assert!(
+        bad.starts_with("exit: 1") && bad.contains("--lab-up z --lab-forward -z"),
+        "{bad}"
+    );
 }

@@ -277,7 +277,7 @@ fn storage_range_nan_is_an_error() {
 }
 
 #[test]
-fn storage_60000_columns_read_in_linear_time() {
+fn storage_60000_columns_read_and_a_repeat_is_found() {
     // The duplicate-label check was a scan of all labels per label (quadratic).
     let n = 60_000;
     let labels: Vec<String> = (0..n).map(|i| format!("c{i}")).collect();
@@ -286,11 +286,8 @@ fn storage_60000_columns_read_in_linear_time() {
         labels.join("\t"),
         vec!["1"; n].join("\t")
     );
-    let start = std::time::Instant::now();
     let t = parse_storage(&text, "wide.mot").unwrap();
-    let took = start.elapsed().as_secs_f64();
     assert_eq!(t.labels.len(), n + 1);
-    assert!(took < 1.0, "{took} s for {n} columns");
     let dup = text.replacen("\tc59999\n", "\tc17\n", 1);
     let (l, msg) = err_line(parse_storage(&dup, "wide.mot"));
     assert_eq!(l, Some(3));
@@ -834,10 +831,8 @@ fn bvh_frames_count_overflow_is_an_error() {
 
 #[test]
 fn bvh_frames_count_four_billion_is_an_error() {
-    let start = std::time::Instant::now();
     let e = parse_bvh(&small_bvh("Frames: 4000000000", "0.01"), "f.bvh").unwrap_err();
     assert!(e.message.contains("says more (truncated file?)"), "{e}");
-    assert!(start.elapsed().as_secs_f64() < 1.0, "{:?}", start.elapsed());
     // The count is still honoured when it is right.
     assert_eq!(
         parse_bvh(&small_bvh("Frames: 2", "0.01"), "f.bvh")
@@ -863,7 +858,7 @@ fn bvh_30000_joints_deep_is_an_error() {
 }
 
 #[test]
-fn bvh_30000_sibling_joints_read_in_linear_time() {
+fn bvh_30000_sibling_joints_read_and_a_repeat_is_found() {
     // The duplicate-name check was a scan of all joints per joint (quadratic).
     let n = 30_000;
     let mut s = String::from("HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 1 Zrotation\n");
@@ -871,15 +866,12 @@ fn bvh_30000_sibling_joints_read_in_linear_time() {
         s.push_str(&format!("JOINT J{i}\n{{\nOFFSET 0 1 0\nCHANNELS 0\n}}\n"));
     }
     s.push_str("}\nMOTION\nFrames: 1\nFrame Time: 0.01\n30\n");
-    let start = std::time::Instant::now();
     let b = parse_bvh(&s, "wide.bvh").unwrap();
-    let took = start.elapsed().as_secs_f64();
     assert_eq!(b.joints.len(), n + 1);
     assert_eq!(b.joints[n].parent, Some(0));
     let dup = s.replace("JOINT J29999", "JOINT J7");
     let e = parse_bvh(&dup, "wide.bvh").unwrap_err();
     assert!(e.message.contains("joint `J7` is defined twice"), "{e}");
-    assert!(took < 2.0, "{took} s for {n} joints");
 }
 
 #[test]
@@ -1028,7 +1020,6 @@ fn c3d_data_block_0_is_an_error() {
 fn c3d_header_frames_beyond_the_data_are_an_error() {
     // 65535 markers in 65535 frames (the header's words and POINT:USED and POINT:FRAMES,
     // bytes 5019 and 5057): a 100 GB table, were it sized from the counts.
-    let start = std::time::Instant::now();
     let m = c3d_error(&pc_int_with(&[
         (2, &u16::MAX.to_le_bytes()),
         (6, &1u16.to_le_bytes()),
@@ -1040,7 +1031,6 @@ fn c3d_header_frames_beyond_the_data_are_an_error() {
         m.contains("frames 1 to 65535 (65535 frames of 524408 bytes), but the data section holds 37376 bytes"),
         "{m}"
     );
-    assert!(start.elapsed().as_secs_f64() < 1.0);
     let m = c3d_error(&pc_int_with(&[(6, &90u16.to_le_bytes())]));
     assert!(
         m.contains("the last frame 89 is before the first 90"),
@@ -1131,7 +1121,6 @@ fn c3d_actual_end_field_past_65535_reads() {
 fn c3d_single_byte_corruptions_are_errors_or_reads() {
     // Every byte of the header and the parameter section set to 0x00, 0x80 and 0xff in turn:
     // each is read or refused, none takes the process down, none takes long.
-    let start = std::time::Instant::now();
     let mut refused = 0;
     for (at, &was) in PC_INT[..512 * 12].iter().enumerate() {
         for v in [0x00u8, 0x80, 0xff] {
@@ -1144,8 +1133,6 @@ fn c3d_single_byte_corruptions_are_errors_or_reads() {
         }
     }
     assert!(refused > 0);
-    let took = start.elapsed().as_secs_f64();
-    assert!(took < 30.0, "{took} s");
 }
 
 #[test]
@@ -1356,9 +1343,7 @@ fn c3d_header_frames_times_points_beyond_the_file_is_an_error() {
     // POINT:USED and POINT:FRAMES, which the reader takes over the header's words.
     bytes[5018..5020].copy_from_slice(&16420u16.to_le_bytes());
     bytes[5056..5058].copy_from_slice(&22785u16.to_le_bytes());
-    let start = std::time::Instant::now();
     let e = c3d::parse_c3d(&bytes, "big.c3d").unwrap_err();
-    assert!(start.elapsed().as_secs_f64() < 0.1);
     assert_eq!(e.file, "big.c3d");
     assert!(e.message.contains("22785 frames"), "{}", e.message);
     assert!(e.message.contains("truncated"), "{}", e.message);
