@@ -83,10 +83,11 @@ def test_loads_from_a_scenario(cli_json, male):
 
 def test_bad_motion_files_raise_motion_error_with_the_place(cli, tmp_path):
     bad = tmp_path / "bad.mot"
-    bad.write_text("version=1\nnRows=2\nnColumns=2\nendheader\ntime\tx\n0\t1\n")
+    # A row cut short (a row count that differs from nRows alone is a warning).
+    bad.write_text("version=1\nnRows=2\nnColumns=2\nendheader\ntime\tx\n0\t1\n1\n")
     with pytest.raises(soma.MotionError) as e:
         soma.load_motion(bad)
-    assert e.value.file == str(bad) and e.value.line == 6
+    assert e.value.file == str(bad) and e.value.line == 7
     p = cli("inverse", "--motion", bad, check=False)
     assert p.returncode != 0 and str(e.value) in p.stderr
     with pytest.raises(soma.MotionError) as e:
