@@ -15,12 +15,7 @@ use std::path::PathBuf;
 use std::process::Command;
 
 mod common;
-use common::{python_with, root};
-
-/// The Python with ezc3d, or None (with the reason).
-fn python() -> Result<PathBuf, String> {
-    python_with("ezc3d", "ezc3d")
-}
+use common::{peer_python, root};
 
 /// The C3D files compared.
 fn files() -> Vec<PathBuf> {
@@ -103,15 +98,8 @@ fn platform_differences(c: &C3dFile, peer: &Value) -> (f64, f64, f64, usize) {
 
 #[test]
 fn ezc3d_agrees_on_every_test_file() {
-    let py = match python() {
-        Ok(p) => p,
-        Err(why) => {
-            if std::env::var_os("SOMA_REQUIRE_PEERS").is_some() {
-                panic!("peer required: {why}");
-            }
-            eprintln!("skipped: {why}");
-            return;
-        }
+    let Some(py) = peer_python("ezc3d", "ezc3d") else {
+        return;
     };
     let files = files();
     assert!(files.len() >= 10, "{}", files.len());

@@ -24,16 +24,10 @@ use soma::kinematics::Configuration;
 use soma::model::{Model, ModelInfo};
 use soma::rotation::bryant_matrix;
 use soma::whole_body::WholeBody;
-use std::path::PathBuf;
 use std::process::Command;
 
 mod common;
-use common::{python_with, root, Lcg};
-
-/// The Python with numpy (the script reports each tool it cannot import), or None.
-fn python() -> Result<PathBuf, String> {
-    python_with("numpy", "numpy")
-}
+use common::{peer_python, root, Lcg};
 
 fn flat(v: &Value) -> Vec<f64> {
     match v {
@@ -113,15 +107,8 @@ fn full_inertia_model() -> Model {
 
 #[test]
 fn exported_files_agree_with_their_tools() {
-    let py = match python() {
-        Ok(p) => p,
-        Err(why) => {
-            if std::env::var_os("SOMA_REQUIRE_PEERS").is_some() {
-                panic!("peer required: {why}");
-            }
-            eprintln!("skipped: {why}");
-            return;
-        }
+    let Some(py) = peer_python("numpy", "numpy") else {
+        return;
     };
     let require = std::env::var_os("SOMA_REQUIRE_PEERS").is_some();
     let models = [

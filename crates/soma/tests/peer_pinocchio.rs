@@ -12,16 +12,10 @@ use soma::dynamics::{
     forward_dynamics_aba, inverse_dynamics, mass_matrix_crba, Forces, Workspace, DEFAULT_GRAVITY,
 };
 use soma::kinematics::Configuration;
-use std::path::PathBuf;
 use std::process::Command;
 
 mod common;
-use common::{python_with, root, Lcg};
-
-/// The Python with Pinocchio, or None (with the reason).
-fn python() -> Result<PathBuf, String> {
-    python_with("pinocchio", "pinocchio")
-}
+use common::{peer_python, root, Lcg};
 
 fn rel(a: &[f64], b: &[f64]) -> f64 {
     let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(1e-300);
@@ -41,15 +35,8 @@ fn flat(v: &Value) -> Vec<f64> {
 
 #[test]
 fn pinocchio_agrees_on_random_states() {
-    let py = match python() {
-        Ok(p) => p,
-        Err(why) => {
-            if std::env::var_os("SOMA_REQUIRE_PEERS").is_some() {
-                panic!("peer required: {why}");
-            }
-            eprintln!("skipped: {why}");
-            return;
-        }
+    let Some(py) = peer_python("pinocchio", "pinocchio") else {
+        return;
     };
     for name in ["huston-male-50", "huston-female-50"] {
         let model = load_builtin(name).unwrap();

@@ -31,12 +31,7 @@ use std::path::PathBuf;
 use std::process::Command;
 
 mod common;
-use common::{python_with, root};
-
-/// The Python with the `yeadon` package, or why there is none.
-fn python() -> Result<PathBuf, String> {
-    python_with("yeadon", "the yeadon package")
-}
+use common::{peer_python, root};
 
 fn v3(v: &Value) -> Vector3<f64> {
     let a: Vec<f64> = v
@@ -328,15 +323,8 @@ fn compare(y: &YeadonModel, peer: &Value, symmetric: bool) -> Measured {
 
 #[test]
 fn yeadon_package_agrees() {
-    let py = match python() {
-        Ok(p) => p,
-        Err(why) => {
-            if std::env::var_os("SOMA_REQUIRE_PEERS").is_some() {
-                panic!("peer required: {why}");
-            }
-            eprintln!("skipped: {why}");
-            return;
-        }
+    let Some(py) = peer_python("yeadon", "the yeadon package") else {
+        return;
     };
     let example =
         std::fs::read_to_string(root().join("examples/measurements/example-male.toml")).unwrap();

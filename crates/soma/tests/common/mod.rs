@@ -12,6 +12,22 @@ pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
+/// The peer check's Python (`python_with`), or `None` when there is none and the peers are not
+/// required: the test then says "skipped" and passes. With `SOMA_REQUIRE_PEERS` set (as
+/// `scripts/test.sh` sets it) a missing peer is a failure.
+pub fn peer_python(module: &str, what: &str) -> Option<PathBuf> {
+    match python_with(module, what) {
+        Ok(p) => Some(p),
+        Err(why) => {
+            if std::env::var_os("SOMA_REQUIRE_PEERS").is_some() {
+                panic!("peer required: {why}");
+            }
+            eprintln!("skipped: {why}");
+            None
+        }
+    }
+}
+
 /// The peer checks' Python: `SOMA_PYTHON`, else the project's `.venv`, the first that can
 /// `import module`; or why there is none (`what` names it in the message).
 pub fn python_with(module: &str, what: &str) -> Result<PathBuf, String> {
